@@ -1,37 +1,102 @@
-"""Time ``shaketable-lab analyze`` of a 60 s, 10 kHz record (about 21 MB of CSV).
+"""Time ``shaketable-lab analyze`` of a 60 s, 10 kHz record (about 23 MB of CSV).
 
-Run: ``python benchmarks/bench_analyze.py`` (writes a temporary file, prints seconds).
+Run: ``python benchmarks/bench_analyze.py`` (writes a temporary file, prints a table).
+
+Three timings, interleaved so a busy machine slows them alike, medians over the repeats:
+
+* ``analyze`` in-process: reading, timing repair, f0 estimate, HOSIDFs, warnings, JSON
+  (what "beyond start-up" means);
+* the baseline: ``pandas.read_csv`` of the same file with the C engine and nothing else,
+  the cost of just getting the numbers into memory the ordinary way;
+* the whole command in a fresh interpreter (``python -m shaketable_lab analyze``), start-up
+  included, against ``python -c "import shaketable_lab.cli"`` (the start-up alone).
 """
 
+from __future__ import annotations
+
 import io
+import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
-from shaketable_lab.cli import main
+GOAL_S = 0.5  # "well under a second" beyond start-up
 
 
-def bench(seconds: float = 60.0, fs_hz: float = 10_000.0, repeats: int = 3) -> float:
+def write_record(path: Path, seconds: float = 60.0, fs_hz: float = 10_000.0) -> int:
+    """Write the benchmark's record: reference, response with a 3rd harmonic and noise, current."""
     t = np.arange(int(seconds * fs_hz)) / fs_hz
     r = 0.1 * np.sin(2 * np.pi * t)
     y = r + 1e-4 * np.sin(6 * np.pi * t) + np.random.default_rng(0).uniform(-1e-5, 1e-5, t.size)
+    np.savetxt(path, np.column_stack([t, r, y, 5 * np.sign(r)]), delimiter=",",
+               fmt="%.10g", header="t,r,y,i", comments="")
+    return t.size
+
+
+def _timed(fn) -> float:
+    start = time.perf_counter()
+    fn()
+    return time.perf_counter() - start
+
+
+def bench(repeats: int = 7) -> dict:
+    """Median seconds of analyze (in-process and whole command) and of the baseline read."""
+    import pandas as pd
+
+    from shaketable_lab.cli import main
+
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "long.csv"
-        np.savetxt(path, np.column_stack([t, r, y, 5 * np.sign(r)]), delimiter=",",
-                   fmt="%.10g", header="t,r,y,i", comments="")
-        print(f"{path.stat().st_size / 1e6:.1f} MB, {t.size} rows")
-        best = float("inf")
+        rows = write_record(path)
+        argv = ["analyze", str(path), "--f0", "1", "--json"]
+
+        def analyze():
+            assert main(argv, out=io.StringIO(), err=io.StringIO()) == 0
+
+        def baseline():
+            pd.read_csv(path, engine="c")
+
+        def command():
+            subprocess.run([sys.executable, "-m", "shaketable_lab", *argv], check=True,
+                           stdout=subprocess.DEVNULL)
+
+        def startup():
+            subprocess.run([sys.executable, "-c", "import shaketable_lab.cli"], check=True)
+
+        analyze()  # warm: imports, page cache
+        times = {"analyze": [], "baseline": [], "command": [], "startup": []}
         for _ in range(repeats):
-            start = time.perf_counter()
-            code = main(["analyze", str(path), "--f0", "1", "--json"], out=io.StringIO(),
-                        err=io.StringIO())
-            best = min(best, time.perf_counter() - start)
-            assert code == 0
-    print(f"analyze: best of {repeats}: {best:.3f} s")
-    return best
+            for name, fn in (("analyze", analyze), ("baseline", baseline),
+                             ("command", command), ("startup", startup)):
+                times[name].append(_timed(fn))
+        out = {name: statistics.median(v) for name, v in times.items()}
+        out["size_mb"] = path.stat().st_size / 1e6
+        out["rows"] = rows
+    out["ratio"] = out["analyze"] / out["baseline"]
+    return out
+
+
+def table(r: dict) -> str:
+    """The result as a Markdown table."""
+    return "\n".join([
+        f"Record: {r['size_mb']:.1f} MB of CSV, {r['rows']} rows (60 s at 10 kHz, 4 columns).",
+        "",
+        "| what | median |",
+        "|---|---|",
+        f"| `analyze` in-process (beyond start-up) | {r['analyze']:.3f} s |",
+        f"| baseline: `pandas.read_csv` (C engine) of the same file | {r['baseline']:.3f} s |",
+        f"| `analyze` / baseline | {r['ratio']:.2f}× |",
+        f"| whole command in a fresh interpreter | {r['command']:.3f} s |",
+        f"| start-up alone (`import shaketable_lab.cli`) | {r['startup']:.3f} s |",
+        "",
+        f"Goal: ≤ {GOAL_S:g} s beyond start-up "
+        f"({'met' if r['analyze'] <= GOAL_S else 'NOT met'}).",
+    ])
 
 
 if __name__ == "__main__":
-    bench()
+    print(table(bench()))

@@ -16,7 +16,11 @@ def estimate_frequency(u, fs_hz: float) -> tuple:
     """Frequency, amplitude and DC of the dominant sinusoid of ``u``, by a least-squares fit.
 
     A Hann-windowed FFT peak, interpolated, starts three Gauss–Newton steps
-    on :math:`u \\approx c + a\\cos\\omega t + b\\sin\\omega t`.
+    on :math:`u \\approx c + a\\cos\\omega t + b\\sin\\omega t`.  On a long record the
+    steps run on block means of ``q`` samples (at least 64 blocks per period of the peak):
+    a block mean of a sinusoid is the same sinusoid at the block's centre, scaled by a
+    constant, so the frequency is unchanged and the fit is ``q`` times cheaper.  The amplitude
+    and DC come from one linear fit on every sample at the estimated frequency.
 
     Parameters
     ----------
@@ -39,28 +43,37 @@ def estimate_frequency(u, fs_hz: float) -> tuple:
     """
     u = np.asarray(u, float)
     n = u.size
-    x = u - u.mean()
-    spec = np.abs(np.fft.rfft(x * np.hanning(n)))
+    spec = np.abs(np.fft.rfft((u - u.mean()) * np.hanning(n)))
     k = int(np.argmax(spec[1:])) + 1
     if 1 <= k < spec.size - 1:
         a, b, c = np.log(spec[k - 1:k + 2] + 1e-300)
         k = k + 0.5 * (a - c) / (a - 2 * b + c) if (a - 2 * b + c) != 0 else k
     w = 2 * np.pi * k / n  # rad/sample
-    tt = (np.arange(n) - (n - 1) / 2) / n  # centred and scaled: well-conditioned normal equations
-
-    def solve(A, b):  # least squares by the (small) normal equations
-        return np.linalg.solve(A @ A.T, A @ b)
-
-    ones = np.ones(n)
+    q = max(1, int(2 * np.pi / w / 64))  # samples per block: >= 64 blocks per period
+    m = n // q
+    if q > 1 and m >= 256:
+        ub = u[:m * q].reshape(m, q).mean(axis=1)
+        centre = (q - 1) / 2 + q * np.arange(m)  # the block means' sample times
+    else:
+        ub, centre = u, np.arange(n, dtype=float)
+    mid = (n - 1) / 2
+    tt = (centre - mid) / n  # centred and scaled: well-conditioned normal equations
+    ones = np.ones(tt.size)
     for _ in range(3):  # Gauss-Newton on the frequency
         cw, sw = np.cos(w * n * tt), np.sin(w * n * tt)
-        coef = solve(np.vstack([ones, cw, sw]), u)
+        coef = _solve(np.vstack([ones, cw, sw]), ub)
         deriv = n * tt * (-coef[1] * sw + coef[2] * cw)
-        res = u - (coef[0] + coef[1] * cw + coef[2] * sw)
-        w += solve(np.vstack([ones, cw, sw, deriv]), res)[3]
-    cw, sw = np.cos(w * n * tt), np.sin(w * n * tt)
-    coef = solve(np.vstack([ones, cw, sw]), u)
+        res = ub - (coef[0] + coef[1] * cw + coef[2] * sw)
+        w += _solve(np.vstack([ones, cw, sw, deriv]), res)[3]
+    phase = w * (np.arange(n) - mid)
+    cw, sw = np.cos(phase), np.sin(phase)
+    coef = _solve(np.vstack([np.ones(n), cw, sw]), u)
     return float(w * fs_hz / (2 * np.pi)), float(np.hypot(coef[1], coef[2])), float(coef[0])
+
+
+def _solve(A, b):
+    """Least squares by the (small) normal equations: rows of ``A`` are the regressors."""
+    return np.linalg.solve(A @ A.T, A @ b)
 
 
 def harmonic_least_squares(x, t_s, *, f0_hz: float, harmonics: int, t_start_s: float,

@@ -10,7 +10,6 @@ imported only when a text or a MATLAB file is read.
 
 from __future__ import annotations
 
-import io as _io
 import os
 import re
 
@@ -77,7 +76,8 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
     else:
         fmt, names, t_raw, data, units, line_of, t_unit, notes = _read_text(path, time, fs_hz, drop)
     keep = [j for j, n in enumerate(names) if n not in drop]
-    names, data = [names[j] for j in keep], data[:, keep]
+    if len(keep) < len(names):
+        names, data = [names[j] for j in keep], np.asfortranarray(data[:, keep])
     if not names:
         raise ValueError(f"{path}: no signal columns besides the time")
     if time_unit is not None:
@@ -167,34 +167,56 @@ def _is_number(text: str, decimal: str) -> bool:
     return True
 
 
+_HEAD_BYTES = 1 << 16  # the header region is read and decoded here; the body goes to the parser
+
+
+def _head_lines(path):
+    """The first three lines that are not blank (nor a leading '#' comment), with offsets.
+
+    Returns ``(lines, encoding, notes)`` with ``lines`` a list of
+    ``(line number, text, byte offset of the next line)``.
+    """
+    notes = []
+    with open(path, "rb") as fh:
+        head = fh.read(_HEAD_BYTES)
+        start = 0
+        if head.startswith(b"\xef\xbb\xbf"):
+            start = 3
+            notes.append("a UTF-8 byte-order mark was removed")
+        encoding = "utf-8"
+        pos, line_no, lines = start, 0, []
+        while len(lines) < 3:
+            end = head.find(b"\n", pos)
+            if end < 0:
+                more = fh.read(_HEAD_BYTES)
+                if more:
+                    head += more
+                    continue
+                end = len(head)
+            if pos >= len(head):
+                break
+            line_no += 1
+            chunk = head[pos:end]
+            try:
+                line = chunk.decode(encoding)
+            except UnicodeDecodeError:
+                encoding = "latin-1"
+                notes.append("not UTF-8: read as Latin-1")
+                line = chunk.decode(encoding)
+            line = line.rstrip("\r")
+            stripped = line.strip()
+            if stripped and not (not lines and stripped.startswith("#")):
+                lines.append((line_no, line, end + 1))
+            pos = end + 1
+    return lines, encoding, notes
+
+
 def _read_text(path, time, fs_hz, drop):
     import pandas as pd
 
-    with open(path, "rb") as fh:
-        raw = fh.read()
-    notes = []
-    if raw.startswith(b"\xef\xbb\xbf"):
-        raw = raw[3:]
-        notes.append("a UTF-8 byte-order mark was removed")
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        text = raw.decode("latin-1")
-        notes.append("not UTF-8: read as Latin-1")
-    if not text.strip():
+    lines, encoding, notes = _head_lines(path)
+    if not lines:
         raise ValueError(f"{path}: the file is empty")
-    # header: the first line that is neither blank nor a '#' comment
-    pos, line_no = 0, 0
-    lines = []  # (line number, text) of the header and the line after it
-    while pos < len(text) and len(lines) < 3:
-        end = text.find("\n", pos)
-        end = len(text) if end < 0 else end
-        line_no += 1
-        line = text[pos:end].rstrip("\r")
-        stripped = line.strip()
-        if stripped and not (not lines and stripped.startswith("#")):
-            lines.append((line_no, line, end + 1))
-        pos = end + 1
     header_no, header, body_start = lines[0]
     first = lines[1][1] if len(lines) > 1 else ""
     sep, decimal = _sniff(header, first)
@@ -224,28 +246,42 @@ def _read_text(path, time, fs_hz, drop):
             notes.append(f"units row: {','.join(fields)}")
         else:
             data_first_no = lines[1][0]
-    body = text[body_start:].rstrip()
-    # physical line numbers of the data rows (blank lines inside the data are skipped)
-    interior_blank = re.search(r"\n[ \t\r]*\n", body) is not None
-
-    def line_of(i: int) -> int:
-        if not interior_blank:
-            return data_first_no + int(i)
-        numbers = [k for k, ln in enumerate(body.split("\n")) if ln.strip()]
-        return data_first_no + numbers[int(i)] if int(i) < len(numbers) else data_first_no + int(i)
-
-    if not body:
+    if len(lines) == 1 or (units and len(lines) == 2):
         raise ValueError(f"{path}: no rows of samples after the header")
-    try:
-        frame = pd.read_csv(_io.BytesIO(body.encode("utf-8")), sep=r"\s+" if sep is None else sep, header=None,
-                            decimal=decimal, quotechar='"', skip_blank_lines=True, engine="c",
-                            skipinitialspace=True, on_bad_lines="error", low_memory=False)
-    except pd.errors.ParserError as exc:
-        m = re.search(r"Expected (\d+) fields in line (\d+), saw (\d+)", str(exc))
-        if m:
-            raise ValueError(f"{path}: line {line_of(int(m.group(2)) - 1)} has {m.group(3)} fields, "
-                             f"the header has {len(names)}") from None
-        raise ValueError(f"{path}: cannot be read ({' '.join(str(exc).split())})") from None
+    line_of = _LineNumbers(path, body_start, data_first_no)
+    j_time = _pick_time(names, time, path, header_no)
+    others = [j for j in range(len(names)) if j != j_time]
+    desc = {",": "','", ";": "';'", "\t": "tab", None: "whitespace"}[sep]
+    fmt = f"text ({desc}{', decimal comma' if decimal == ',' else ''})"
+    fast = None
+    if sep is not None and decimal == "." and encoding == "utf-8":
+        fast = _read_pyarrow(path, body_start, sep, len(names), j_time,
+                             [j for j in others if names[j] in drop])
+    if fast is not None:
+        t_values, data = fast
+        return _text_result(fmt, names, j_time, others, t_values, data, units, line_of, notes)
+    frame = None
+    while frame is None:
+        try:
+            with open(path, "rb") as fh:
+                fh.seek(body_start)
+                frame = pd.read_csv(fh, sep=r"\s+" if sep is None else sep, header=None,
+                                    decimal=decimal, quotechar='"', skip_blank_lines=True,
+                                    engine="c", encoding=encoding, skipinitialspace=True,
+                                    on_bad_lines="error", low_memory=False)
+        except UnicodeDecodeError:
+            if encoding == "latin-1":
+                raise
+            encoding = "latin-1"
+            notes.append("not UTF-8: read as Latin-1")
+        except pd.errors.EmptyDataError:
+            raise ValueError(f"{path}: no rows of samples after the header") from None
+        except pd.errors.ParserError as exc:
+            m = re.search(r"Expected (\d+) fields in line (\d+), saw (\d+)", str(exc))
+            if m:
+                raise ValueError(f"{path}: line {line_of(int(m.group(2)) - 1)} has {m.group(3)} "
+                                 f"fields, the header has {len(names)}") from None
+            raise ValueError(f"{path}: cannot be read ({' '.join(str(exc).split())})") from None
     if frame.shape[1] != len(names):
         if frame.shape[1] > len(names):
             raise ValueError(f"{path}: line {line_of(0)} has {frame.shape[1]} fields, the header "
@@ -253,11 +289,11 @@ def _read_text(path, time, fs_hz, drop):
         raise ValueError(f"{path}: line {line_of(0)} has {frame.shape[1]} fields, the header has "
                          f"{len(names)}")
     frame.columns = names
-    j_time = _pick_time(names, time, path, header_no)
-    columns = []
+    data = np.empty((len(frame), len(others)), order="F")  # contiguous columns
+    t_values = None
     for j, n in enumerate(names):
         if n in drop and j != j_time:
-            columns.append(np.zeros(len(frame)))
+            data[:, others.index(j)] = 0.0
             continue
         col = frame[n]
         if col.dtype.kind not in "fiub":
@@ -279,20 +315,116 @@ def _read_text(path, time, fs_hz, drop):
                 f"{frame[n].iloc[i]!r}"
             raise ValueError(f"{path}: line {line_of(i)}, column {n!r}: {what}; NaN, empty or "
                              "infinite values are not allowed")
-        columns.append(arr)
-    data = np.column_stack(columns)
-    desc = {",": "','", ";": "';'", "\t": "tab", None: "whitespace"}[sep]
-    fmt = f"text ({desc}{', decimal comma' if decimal == ',' else ''})"
+        if j == j_time:
+            t_values = np.array(arr, copy=True)
+        else:
+            data[:, others.index(j)] = arr
+        frame.drop(columns=n, inplace=True)  # free each column once it is copied
+    del frame
+    return _text_result(fmt, names, j_time, others, t_values, data, units, line_of, notes)
+
+
+def _text_result(fmt, names, j_time, others, t_values, data, units, line_of, notes):
     if j_time is None:
         return fmt, names, None, data, units, line_of, "s", notes
     t_name = names[j_time]
     unit = _time_unit_of(t_name) or ""
     if not unit and units.get(t_name, "").lower() in TIME_UNITS:
         unit = units[t_name].lower()
-    others = [j for j in range(len(names)) if j != j_time]
-    return (fmt, [names[j] for j in others], (t_name, data[:, j_time]), data[:, others],
+    return (fmt, [names[j] for j in others], (t_name, t_values), data,
             {names[j]: units[names[j]] for j in others if names[j] in units}, line_of,
             unit or "s", notes)
+
+
+class _LineNumbers:
+    """Data-row index -> physical line number; the file is scanned only when a message needs one."""
+
+    def __init__(self, path: str, body_start: int, first_line: int):
+        self._path, self._start, self._first = path, body_start, first_line
+        self._rows = None
+
+    def __call__(self, i: int) -> int:
+        i = int(i)
+        if self._rows is None:
+            with open(self._path, "rb") as fh:
+                fh.seek(self._start)
+                body = fh.read()
+            if re.search(rb"\n[ \t\r]*\n", body.rstrip()) is None:
+                self._rows = False  # no blank line inside the data: row i is line first + i
+            else:
+                self._rows = [k for k, ln in enumerate(body.split(b"\n")) if ln.strip()]
+        if self._rows is False or i >= len(self._rows):
+            return self._first + i
+        return self._first + self._rows[i]
+
+
+_BLOCK_BYTES = 1 << 22  # pyarrow's streaming block, bytes of text
+
+
+def _read_pyarrow(path, offset, sep, n_columns, j_time, dropped):
+    """Parse a plain separated body with pyarrow's streaming CSV reader, or None.
+
+    Reads block by block, copying each block's numbers into columns allocated once from an
+    estimate of the row count (grown if the estimate was short), so the file's text is never
+    held whole and the peak stays near the size of the numbers.  Anything it does not read
+    cleanly (ragged rows, stray spaces, text, empty or non-finite values) returns None: the
+    pandas C engine then reads the file, and its messages name the line and column.
+
+    Returns
+    -------
+    tuple or None
+        ``(t, data)``: the time column (or None) and the other columns, Fortran-ordered.
+    """
+    import pyarrow as pa
+    from pyarrow import csv as pacsv
+
+    names = [f"c{j}" for j in range(n_columns)]
+    keep = [j for j in range(n_columns) if j not in dropped]
+    others = [j for j in range(n_columns) if j != j_time]
+    size = os.path.getsize(path) - offset
+    with open(path, "rb") as fh:
+        fh.seek(offset)
+        sample = fh.read(1 << 16)
+    per_row = max(len(sample) / max(sample.count(b"\n"), 1), 2.0)
+    capacity = int(1.05 * size / per_row) + 1024
+    store = np.zeros((capacity, len(others)), order="F")
+    stamps = np.zeros(capacity if j_time is not None else 0)
+    where = {j: others.index(j) for j in others}
+    rows = 0
+    try:
+        with open(path, "rb") as fh:
+            fh.seek(offset)
+            reader = pacsv.open_csv(
+                fh, read_options=pacsv.ReadOptions(column_names=names, block_size=_BLOCK_BYTES),
+                parse_options=pacsv.ParseOptions(delimiter=sep, quote_char='"'),
+                convert_options=pacsv.ConvertOptions(
+                    column_types={names[j]: pa.float64() for j in keep},
+                    include_columns=[names[j] for j in keep]),
+                memory_pool=pa.system_memory_pool())
+            for batch in reader:
+                n = batch.num_rows
+                if rows + n > capacity:  # the estimate was short: grow by half
+                    capacity = max(rows + n, capacity + capacity // 2)
+                    grown = np.zeros((capacity, len(others)), order="F")
+                    grown[:rows] = store[:rows]
+                    store = grown
+                    if j_time is not None:
+                        stamps = np.concatenate([stamps[:rows], np.zeros(capacity - rows)])
+                for j in keep:
+                    column = batch.column(names[j])
+                    if column.null_count:
+                        return None
+                    target = stamps if j == j_time else store[:, where[j]]
+                    target[rows:rows + n] = column.to_numpy(zero_copy_only=False)
+                rows += n
+    except (pa.ArrowException, ValueError, OSError):  # the C engine explains the defect
+        return None
+    if rows == 0:
+        return None
+    store, stamps = store[:rows], stamps[:rows]  # views: at most 5 % of spare rows are kept
+    if not (np.all(np.isfinite(store)) and np.all(np.isfinite(stamps))):
+        return None
+    return (stamps if j_time is not None else None), store
 
 
 def _read_mat(path, time, fs_hz):

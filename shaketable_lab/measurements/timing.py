@@ -78,7 +78,7 @@ def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
     n = np.rint(rel / step)
     offset = 0.0
     for _ in range(2):  # least-squares grid: rel = offset + n * step
-        step, offset = (float(c) for c in np.polyfit(n, rel, 1))
+        step, offset = _line_fit(n, rel)
         n = np.rint((rel - offset) / step)
     n = n.astype(np.int64)
     dev = np.abs(rel - offset - n * step) / step
@@ -116,3 +116,11 @@ def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
         notes.append(f"time stamps jitter by up to {100 * jitter:.3g} % of the sample period: "
                      "analysed on the nominal grid")
     return t0 + n * step, data, jitter, filled, removed, notes
+
+
+def _line_fit(x, y):
+    """Slope and intercept of the least-squares line through (x, y), from centred sums."""
+    xm, ym = float(x.mean()), float(y.mean())
+    dx = x - xm
+    slope = float(np.dot(dx, y - ym) / np.dot(dx, dx))
+    return slope, ym - slope * xm
