@@ -10,7 +10,11 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
+import re
+import signal
 import sys
+import threading
 import time
 import warnings
 
@@ -23,9 +27,31 @@ class UsageError(Exception):
     """A problem with the command line's input (exit status 2)."""
 
 
+class _Interrupted(BaseException):
+    """SIGTERM (or SIGHUP) arrived: unwind, removing any temporary file, and exit 128 + signal."""
+
+    def __init__(self, signum):
+        super().__init__(signum)
+        self.signum = signum
+
+
+# a number argparse must read as a value, not an option: -1, -1.5, -.5, -1e-5, -inf, -nan
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$",
+                              re.IGNORECASE)
+_STDOUT = [None]  # where --help and --version print (the out= of main)
+
+
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
+
     def error(self, message):  # one line, exit status 2
         raise UsageError(message)
+
+    def _print_message(self, message, file=None):
+        if message:
+            (_STDOUT[0] or file or sys.stdout).write(message)
 
 
 def _add_model_options(p, *, with_ff: bool, periodic: bool = True):
@@ -89,6 +115,14 @@ def _add_model_options(p, *, with_ff: bool, periodic: bool = True):
                         "at k+N (default 0)")
 
 
+def _add_cost_option(p):
+    from .tuning import COST_LABELS, COST_METHODS
+
+    p.add_argument("--method", choices=COST_METHODS, default=COST_METHODS[0],
+                   help="cost: " + ", ".join(f"{m} ({COST_LABELS[m]})" for m in COST_METHODS)
+                        + f" (default {COST_METHODS[0]})")
+
+
 def _add_measurement_options(p):
     """Reading, timing and analysis options shared by ``analyze`` and ``sweep``."""
     p.add_argument("--input", default="r", metavar="COL",
@@ -101,8 +135,7 @@ def _add_measurement_options(p):
     p.add_argument("--eta", type=float, default=0.95, help="confidence level of Eq. 8 (default 0.95)")
     p.add_argument("--skip-periods", type=int, default=1, metavar="N",
                    help="transient periods to drop (default 1)")
-    p.add_argument("--method", choices=("paper", "sum", "distortion"), default="paper",
-                   help="cost: Eq. 7 (paper), fixed-set sum, or harmonic distortion")
+    _add_cost_option(p)
     g = p.add_argument_group("reading a real export")
     g.add_argument("--time", default=None, metavar="COL",
                    help="time column (default: t, time, Time (s), time_s, … in any case)")
@@ -129,11 +162,15 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser (also used to document the options)."""
     parser = _Parser(prog=PROG, description="Feedforward friction compensation by HOSIDFs "
                                             "on a shake table (teaching tools).")
+    from . import __version__
+
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("simulate", help="run the closed loop once")
     _add_model_options(p, with_ff=True)
-    p.add_argument("--csv", metavar="FILE", help="write the samples as CSV with header t,r,x,y,i")
+    p.add_argument("--csv", metavar="FILE", help="write the samples as CSV with header t,r,x,y,i "
+                                                 "('-': to standard output)")
     p.add_argument("--json", action="store_true", help="print one JSON summary object")
 
     p = sub.add_parser("analyze", help="HOSIDFs and significance of a measured or simulated record "
@@ -159,8 +196,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_model_options(p, with_ff=False)
     p.add_argument("--ff-min", type=float, default=0.0, help="lower end of the search, A (default 0)")
     p.add_argument("--ff-max", type=float, default=30.0, help="upper end of the search, A (default 30)")
-    p.add_argument("--method", choices=("paper", "sum", "distortion"), default="paper",
-                   help="cost: Eq. 7 (paper), fixed-set sum, or harmonic distortion")
+    _add_cost_option(p)
     p.add_argument("--harmonics", type=int, default=10, metavar="K", help="highest harmonic (default 10)")
     p.add_argument("--eta", type=float, default=0.95, help="confidence level of Eq. 8 (default 0.95)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -200,7 +236,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="damping ratio of the response spectra (default 0.05)")
     _add_model_options(p, with_ff=True, periodic=False)
     p.add_argument("--csv", metavar="FILE",
-                   help="write the run as CSV with header t,command,drive,x,y,i,acceleration")
+                   help="write the run as CSV with header t,command,drive,x,y,i,acceleration "
+                        "('-': to standard output)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
     p = sub.add_parser("experiment", help="run a mystery table (practice): a record t,r,y,i "
@@ -217,7 +254,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="periods to run (default 10)")
     p.add_argument("--repeat", type=int, default=0, metavar="K",
                    help="repetition number: another noise realisation (default 0)")
-    p.add_argument("--csv", metavar="FILE", help="write the record as CSV with header t,r,y,i")
+    p.add_argument("--csv", metavar="FILE", help="write the record as CSV with header t,r,y,i "
+                                                 "('-': to standard output)")
     p.add_argument("--reveal", action="store_true",
                    help="also print the hidden parameters (for the instructor)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -277,32 +315,57 @@ def _print_json(obj, out):
     out.write(json.dumps(_jsonable(obj), indent=2) + "\n")
 
 
-def _cmd_simulate(a, out):
-    from .io import write_simulation_csv
+def _csv_destination(a):
+    """``None`` (no CSV), ``"-"`` (standard output) or the checked file, before any computing."""
+    from .io import check_output_path
+
+    if a.csv is None:
+        return None
+    if a.csv == "-":
+        if a.json:
+            raise UsageError("--csv - and --json both write to standard output; give --csv a "
+                             "file name, or leave one out")
+        return "-"
+    return check_output_path(a.csv, name="--csv")
+
+
+def _write_csv(dest, columns, out):
+    """Write the CSV to a file (atomically) or to standard output; nothing for ``None``."""
+    from .io import write_csv, write_record
+
+    if dest == "-":
+        write_csv(out, columns)
+    elif dest is not None:
+        write_record(dest, columns)
+
+
+def _cmd_simulate(a, out, err):
     from .simulate import simulate
 
-    if a.csv is not None and not a.csv.strip():
-        raise UsageError("--csv needs a file name")
+    dest = _csv_destination(a)
     res = simulate(**_model_kwargs(a, with_ff=True))
     summary = res.summary()
-    if a.csv:
-        write_simulation_csv(a.csv, res)
+    _write_csv(dest, {"t": res.t, "r": res.r, "x": res.x, "y": res.y, "i": res.i}, out)
+    if dest is not None:
         summary["csv"] = a.csv
     if a.json:
         _print_json(summary, out)
-    else:
-        out.write(f"K_f = {summary['K_f']:.6g} A·s²/m, K_P = {summary['K_P']:.6g} A/m, "
-                  f"K_D = {summary['K_D']:.6g} A·s/m\n")
-        out.write(f"{summary['friction']}, FF = {res.ff_gain:g} A, noise ±{summary['noise_m']:g} m "
-                  f"(seed {summary['seed']}), fs = {summary['fs_hz']:g} Hz\n")
-        out.write(f"tracking error r − x over periods 2…{a.periods}: "
-                  f"RMS {summary['rms_error']:.6g} m ({summary['rms_error_percent']:.4g} % of A), "
-                  f"peak {summary['max_error']:.6g} m ({summary['max_error_percent']:.4g} % of A)\n")
-        out.write(f"current: RMS {summary['rms_current']:.4g} A, peak {summary['peak_current']:.4g} A\n")
-        for line in _real_table_lines(summary):
-            out.write(line + "\n")
-        if a.csv:
-            out.write(f"wrote {a.csv}\n")
+        return
+    text = err if dest == "-" else out  # the CSV owns standard output
+    first = summary["skip_periods"] + 1
+    span = f"period {first}" if first == a.periods else f"periods {first}…{a.periods}"
+    text.write(f"K_f = {summary['K_f']:.6g} A·s²/m, K_P = {summary['K_P']:.6g} A/m, "
+               f"K_D = {summary['K_D']:.6g} A·s/m\n")
+    text.write(f"{summary['friction']}, FF = {res.ff_gain:g} A, noise ±{summary['noise_m']:g} m "
+               f"(seed {summary['seed']}), fs = {summary['fs_hz']:g} Hz\n")
+    text.write(f"tracking error r − x over {span}: "
+               f"RMS {summary['rms_error']:.6g} m ({summary['rms_error_percent']:.4g} % of A), "
+               f"peak {summary['max_error']:.6g} m ({summary['max_error_percent']:.4g} % of A)\n")
+    text.write(f"current: RMS {summary['rms_current']:.4g} A, peak {summary['peak_current']:.4g} A\n")
+    for line in _real_table_lines(summary):
+        text.write(line + "\n")
+    if dest not in (None, "-"):
+        text.write(f"wrote {a.csv}\n")
 
 
 def _real_table_lines(summary: dict) -> list:
@@ -364,7 +427,7 @@ def _cmd_analyze(a, out, err):
         _print_json(result, out)
         return
     an = res.analysis
-    out.write(f"{a.file}: {rec.format}, fs = {an.fs_hz:g} Hz, f0 = {a.f0:g} Hz "
+    out.write(f"{a.file}: {rec.format}, fs = {rec.fs_hz:g} Hz, f0 = {a.f0:g} Hz "
               f"(input at {res.f0_estimated_hz:.6g} Hz), estimator {res.estimator}\n")
     for note in rec.notes:
         out.write(f"  read: {note}\n")
@@ -384,9 +447,10 @@ def _cmd_analyze(a, out, err):
               f"{' (removed)' if res.detrended else ''}\n")
     if res.saturation_fraction is not None:
         out.write(f"current at the limit in {100 * res.saturation_fraction:.3g} % of the samples\n")
-    names = {"paper": "Eq. 7", "sum": "fixed-set sum", "distortion": "harmonic distortion"}
+    from .tuning import COST_LABELS
+
     ks = ",".join(map(str, res.in_cost)) or "none"
-    out.write(f"cost J ({names[a.method]}) = {result['cost']:.6g} over {len(res.in_cost)} "
+    out.write(f"cost J ({COST_LABELS[a.method]}) = {result['cost']:.6g} over {len(res.in_cost)} "
               f"harmonics (k = {ks})\n")
     for w in res.warnings:
         out.write(f"warning: {w['message']}\n")
@@ -450,6 +514,8 @@ class _ProgressBar:
 
 
 def _cmd_tune(a, out, err):
+    import numpy as np
+
     from .tuning import tune_feedforward
 
     kw = _model_kwargs(a, with_ff=False)
@@ -466,28 +532,46 @@ def _cmd_tune(a, out, err):
         return
     out.write(f"{d['friction']}, noise ±{a.noise:g} m (seed {a.seed}), cost {a.method}, "
               f"K = {a.harmonics}, η = {a.eta:g}\n")
+    j0 = (f"{res.cost_uncompensated:.4g}" if math.isfinite(res.cost_uncompensated)
+          else "— (the stage does not move at FF = 0)")
     out.write(f"FF* = {res.ff_opt:.6g} A   J(FF*) = {res.cost_opt:.4g}   "
-              f"J(0) = {res.cost_uncompensated:.4g}   ({res.n_runs} runs)\n")
+              f"J(0) = {j0}   ({res.n_runs} runs)\n")
+    stuck = int(np.sum(~np.isfinite(res.cost)))
+    if stuck:
+        err.write(f"{PROG}: warning: the stage does not move at {stuck} of the {res.n_runs} FF "
+                  "values tried (no fundamental in its position): they were left out\n")
     if res.band:
         out.write(f"no harmonic is significant for FF in [{res.band[0]:.6g}, {res.band[1]:.6g}] A: "
                   "FF* is the middle of that band\n")
 
 
 def _cmd_reproduce(a, out):
-    import os
+    import shutil
+    import tempfile
 
     from .reproduction import ff_conventions, reproduce
 
-    if a.out is not None and os.path.exists(a.out) and not os.path.isdir(a.out):
-        raise UsageError(f"--out {a.out} exists and is not a folder")
+    folder = None
+    if a.out is not None:  # checked before the computation, as every destination
+        folder = _checked_folder(a.out)
     rows, cmp = reproduce()
     conventions = ff_conventions()
     written = []
-    if a.out:
+    if folder is not None:
         from . import figures
 
-        os.makedirs(a.out, exist_ok=True)
-        written = figures.save_paper_figures(a.out, cmp)
+        os.makedirs(folder, exist_ok=True)
+        staging = tempfile.mkdtemp(prefix=".tmp-figures-", dir=folder)
+        try:  # draw into a hidden folder, then move each finished figure into place
+            for path in figures.save_paper_figures(staging, cmp):
+                final = os.path.join(a.out, os.path.basename(path))
+                from .io import check_output_path
+
+                check_output_path(final, name="--out")
+                os.replace(path, final)
+                written.append(final)
+        finally:
+            shutil.rmtree(staging, ignore_errors=True)
     if a.json:
         _print_json({"rows": rows, "conventions": [c.__dict__ for c in conventions],
                      "figures": written}, out)
@@ -510,16 +594,41 @@ def _cmd_reproduce(a, out):
         out.write(f"wrote {path}\n")
 
 
-def _cmd_replay(a, out):
+def _checked_folder(path: str) -> str:
+    """A folder to write into: it exists (or its nearest existing parent does) and takes files."""
+    import tempfile
+
+    from .io import describe_path
+
+    if not path.strip():
+        raise UsageError("--out needs a folder name, got an empty one")
+    what = describe_path(path)
+    if os.path.exists(path) and not os.path.isdir(path) or what not in (None, "a folder"):
+        raise UsageError(f"--out {path}: is {what or 'a file'}, not a folder")
+    probe_in = os.path.abspath(path)
+    while not os.path.isdir(probe_in):
+        parent = os.path.dirname(probe_in)
+        if os.path.exists(probe_in) or parent == probe_in:
+            raise UsageError(f"--out {path}: {probe_in} is not a folder")
+        probe_in = parent
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".tmp-", suffix=".probe", dir=probe_in)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise UsageError(f"--out {path}: cannot write in {probe_in} "
+                         f"({exc.strerror or exc})") from None
+    return path
+
+
+def _cmd_replay(a, out, err):
     import os
 
     from . import _validate
     from .ground_motion import el_centro_1940, kanai_tajimi, read_at2, read_plain
-    from .io import write_record
     from .replay import CommandLimits, replay, table_command
 
-    if a.csv is not None and not a.csv.strip():
-        raise UsageError("--csv needs a file name")
+    dest = _csv_destination(a)
     if a.record is not None and a.record.lower() == "elcentro":
         motion = el_centro_1940()
     elif a.record is not None:
@@ -531,7 +640,10 @@ def _cmd_replay(a, out):
             raise UsageError(f"--record {a.record}: give --dt for a plain file of accelerations "
                              "(or use a PEER .AT2 file)")
     else:
-        motion = kanai_tajimi(duration_s=_validate.positive("--duration", a.duration),
+        duration = _validate.positive("duration_s", a.duration)
+        _validate.check_memory(8.0 * 16 * duration / 0.01,  # 16 arrays at the 100 Hz record rate
+                               f"a synthetic motion of {{0}} = {duration:g} s", "duration_s")
+        motion = kanai_tajimi(duration_s=duration,
                               pga_g=_validate.positive("--pga", a.pga), seed=a.seed)
     kw = _model_kwargs(a, with_ff=True)
     table = kw.get("table")
@@ -555,13 +667,13 @@ def _cmd_replay(a, out):
                            "achieved_psa_g": res.achieved_spectrum.psa_g.tolist(),
                            "ratio_min": lo, "ratio_max": hi},
               "csv": a.csv}
-    if a.csv:
-        write_record(a.csv, {"t": res.t_s, "command": res.target_m, "drive": res.drive_m,
-                             "x": res.x_m, "y": res.y_m, "i": res.i_a,
-                             "acceleration": res.acceleration_m_s2})
+    _write_csv(dest, {"t": res.t_s, "command": res.target_m, "drive": res.drive_m,
+                      "x": res.x_m, "y": res.y_m, "i": res.i_a,
+                      "acceleration": res.acceleration_m_s2}, out)
     if a.json:
         _print_json(result, out)
         return
+    out = err if dest == "-" else out
     out.write(f"{motion.name}: scale {command.scale:.4g}, time scale {command.time_scale:g}; "
               f"command peaks {command.peak_displacement_m:.4g} m, "
               f"{command.peak_velocity_m_s:.4g} m/s, {command.peak_acceleration_g:.4g} g\n")
@@ -571,23 +683,21 @@ def _cmd_replay(a, out):
     if res.ilc_rms_error_m:
         out.write("ILC RMS error per run (m): "
                   + ", ".join(f"{v:.3g}" for v in res.ilc_rms_error_m) + "\n")
-    if a.csv:
+    if dest not in (None, "-"):
         out.write(f"wrote {a.csv}\n")
 
 
-def _cmd_experiment(a, out):
+def _cmd_experiment(a, out, err):
     import numpy as np
 
     from . import _validate
     from .mystery import MysteryTable
 
-    if a.csv is not None and not a.csv.strip():
-        raise UsageError("--csv needs a file name")
+    dest = _csv_destination(a)
     table = MysteryTable(_validate.whole_number("--mystery", a.mystery))
     record = table.run(ff_gain=a.ff, f0_hz=a.f0, amplitude_m=a.amplitude, periods=a.periods,
                        repeat=a.repeat)
-    if a.csv:
-        record.to_csv(a.csv)
+    _write_csv(dest, record.columns, out)
     r, y, i = record.column("r"), record.column("y"), record.column("i")
     result = {"mystery": a.mystery, "ff_gain": a.ff, "f0_hz": a.f0, "amplitude_m": a.amplitude,
               "periods": a.periods, "repeat": a.repeat, "fs_hz": record.fs_hz,
@@ -599,6 +709,7 @@ def _cmd_experiment(a, out):
     if a.json:
         _print_json(result, out)
         return
+    out = err if dest == "-" else out
     out.write(f"mystery table {a.mystery}: FF = {a.ff:g} A, {a.amplitude:g} m at {a.f0:g} Hz, "
               f"{a.periods} periods (repeat {a.repeat}): {result['n_samples']} samples at "
               f"{record.fs_hz:.6g} Hz, columns {','.join(record.columns)}\n")
@@ -606,7 +717,7 @@ def _cmd_experiment(a, out):
               f"peak current {result['peak_current_a']:.4g} A\n")
     if a.reveal:
         out.write("hidden: " + ", ".join(f"{k} = {v}" for k, v in result["hidden"].items()) + "\n")
-    if a.csv:
+    if dest not in (None, "-"):
         out.write(f"wrote {a.csv}\n")
 
 
@@ -624,19 +735,80 @@ _OPTION_OF = {"fs_hz": "--fs", "f0_hz": "--f0", "noise_m": "--noise", "ff_gain":
               "duration_s": "--duration", "pga_g": "--pga"}
 
 
-def _option_names(message: str) -> str:
-    """Name the command-line option where the library names its parameter."""
-    import re
+def _message(exc: BaseException) -> str:
+    """The error as one line, the library's parameter names given as the options that set them."""
+    from ._validate import ParameterError
 
-    def sub(m):
-        return f"{_OPTION_OF[m.group(1)]} ({m.group(1)})"
+    text = exc.render(_OPTION_OF) if isinstance(exc, ParameterError) else str(exc)
+    return " ".join(text.split()) or type(exc).__name__
 
-    pattern = r"^(" + "|".join(map(re.escape, _OPTION_OF)) + r")\b"
-    return re.sub(pattern, sub, message)
+
+_SIGNALS = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))
+
+
+def _raise_interrupted(signum, frame):
+    raise _Interrupted(signum)
+
+
+class _Quit:
+    """SIGTERM/SIGHUP raise :class:`_Interrupted` while the command runs (main thread only)."""
+
+    def __enter__(self):
+        self.saved = {}
+        if threading.current_thread() is threading.main_thread():
+            for sig in _SIGNALS:
+                self.saved[sig] = signal.signal(sig, _raise_interrupted)
+        return self
+
+    def __exit__(self, *exc):
+        for sig, handler in self.saved.items():
+            signal.signal(sig, handler)
+        return False
+
+
+def _silence(stream):
+    """After a closed pipe or a failed write, point the stream's descriptor at /dev/null."""
+    try:
+        stream.flush()
+    except (OSError, ValueError):
+        pass
+    try:
+        fd = stream.fileno()
+    except (OSError, ValueError, AttributeError):
+        return
+    null = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(null, fd)
+    os.close(null)
+
+
+def _run(a, out, err):
+    if a.command == "simulate":
+        _cmd_simulate(a, out, err)
+    elif a.command == "analyze":
+        _cmd_analyze(a, out, err)
+    elif a.command == "sweep":
+        _cmd_sweep(a, out, err)
+    elif a.command == "tune":
+        _cmd_tune(a, out, err)
+    elif a.command == "experiment":
+        _cmd_experiment(a, out, err)
+    elif a.command == "replay":
+        _cmd_replay(a, out, err)
+    else:
+        _cmd_reproduce(a, out)
 
 
 def main(argv=None, out=None, err=None) -> int:
-    """Run the command line; returns the exit status (0, or 2 for bad input).
+    """Run the command line; returns the exit status.
+
+    0 success; 2 bad input, including a destination that cannot be written
+    (checked before anything is computed), with one line on standard error
+    and nothing written; 1 a write that failed on the way (a full disk), one
+    line, nothing half-written; 130 (SIGINT, Ctrl-C), 143 (SIGTERM) or
+    129 (SIGHUP): one line, the temporary file removed; 141 quietly when
+    standard output is a pipe closed early (``… | head -1``), as Unix tools do.
+    Warnings (library warnings, and numpy's numerical ones, which the checks
+    should make impossible) are printed one line each, after the results.
 
     Parameters
     ----------
@@ -647,28 +819,43 @@ def main(argv=None, out=None, err=None) -> int:
     """
     out = sys.stdout if out is None else out
     err = sys.stderr if err is None else err
+    _STDOUT[0] = out
+    caught = []
     try:
-        a = build_parser().parse_args(argv)
-        if a.command == "simulate":
-            _cmd_simulate(a, out)
-        elif a.command == "analyze":
-            _cmd_analyze(a, out, err)
-        elif a.command == "sweep":
-            _cmd_sweep(a, out, err)
-        elif a.command == "tune":
-            _cmd_tune(a, out, err)
-        elif a.command == "experiment":
-            _cmd_experiment(a, out)
-        elif a.command == "replay":
-            _cmd_replay(a, out)
-        else:
-            _cmd_reproduce(a, out)
+        with _Quit(), warnings.catch_warnings(record=True) as caught:
+            a = build_parser().parse_args(argv)
+            _run(a, out, err)
+            out.flush()
     except (UsageError, ValueError) as exc:
-        message = _option_names(" ".join(str(exc).split()))
-        err.write(f"{PROG}: error: {message}\n")
+        err.write(f"{PROG}: error: {_message(exc)}\n")
         return 2
-    except SystemExit as exc:  # --help
+    except SystemExit as exc:  # --help, --version
         return int(exc.code or 0)
+    except KeyboardInterrupt:
+        err.write(f"{PROG}: interrupted\n")
+        return 128 + int(signal.SIGINT)
+    except _Interrupted as exc:
+        err.write(f"{PROG}: stopped by {signal.Signals(exc.signum).name}\n")
+        return 128 + int(exc.signum)
+    except BrokenPipeError:
+        _silence(out)
+        return 128 + int(getattr(signal, "SIGPIPE", 13))
+    except OSError as exc:
+        where = exc.filename if exc.filename is not None else "standard output"
+        if exc.filename is None:
+            _silence(out)
+        err.write(f"{PROG}: error: cannot write {where}: {exc.strerror or exc}\n")
+        return 1
+    finally:
+        _STDOUT[0] = None
+    seen = set()
+    for w in caught:
+        text = " ".join(str(w.message).split())
+        if text in seen:
+            continue
+        seen.add(text)
+        kind = "numerical problem: " if issubclass(w.category, RuntimeWarning) else ""
+        err.write(f"{PROG}: warning: {kind}{text}\n")
     return 0
 
 

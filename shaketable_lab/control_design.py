@@ -64,6 +64,7 @@ __all__ = [
     "sampled_loop_poles",
     "is_sampled_loop_stable",
     "minimum_stable_sample_rate",
+    "minimum_stable_derivative_cutoff",
     "ResonancePeak",
     "closed_loop_peak",
     "peak_magnitude",
@@ -148,8 +149,16 @@ def design_pd(zeta: float = 0.75, f_n_hz: float = 15.0,
     if not isinstance(plant, PlantParameters):
         raise ValueError(f"plant must be a PlantParameters, got {type(plant).__name__}")
     w_n = 2.0 * math.pi * f_n_hz
-    return PDGains(K_P=plant.K_f * w_n**2, K_D=2.0 * zeta * w_n * plant.K_f,
-                   K_f=plant.K_f, zeta=zeta, f_n_hz=f_n_hz)
+    K_P, K_D = plant.K_f * w_n**2, 2.0 * zeta * w_n * plant.K_f
+    if not (math.isfinite(K_P) and K_P > 0):  # K_P depends on f_n alone
+        raise _validate.ParameterError(
+            f"{{0}} = {f_n_hz:g} Hz gives K_P = K_f·ω_n² = {K_P:.3g} A/m, outside the float "
+            "range; choose a natural frequency between about 1e-150 and 1e150 Hz", "f_n_hz")
+    if not (math.isfinite(K_D) and K_D > 0):  # then ζ·ω_n is what over- or underflows
+        raise _validate.ParameterError(
+            f"{{0}} = {zeta:g} with f_n = {f_n_hz:g} Hz gives K_D = 2ζω_n·K_f = {K_D:.3g} "
+            "A·s/m, outside the float range", "zeta")
+    return PDGains(K_P=K_P, K_D=K_D, K_f=plant.K_f, zeta=zeta, f_n_hz=f_n_hz)
 
 
 PAPER_GAINS = design_pd()
@@ -404,11 +413,62 @@ def minimum_stable_sample_rate(gains: PDGains = PAPER_GAINS,
     while not stable(hi):
         hi *= 4.0
         if hi > 1e9:
-            raise ValueError("no sample rate below 1 GHz makes this loop stable")
+            if derivative_cutoff_hz:
+                raise _validate.ParameterError(
+                    f"{{0}} = {derivative_cutoff_hz:g} Hz filters the D term so much that no "
+                    "sample rate below 1 GHz makes the sampled PD loop stable "
+                    f"(K_P = {gains.K_P:.4g}, K_D = {gains.K_D:.4g}): raise the cutoff",
+                    "derivative_cutoff_hz")
+            raise ValueError(f"no sample rate below 1 GHz makes the sampled PD loop stable "
+                             f"with K_P = {gains.K_P:.4g}, K_D = {gains.K_D:.4g}")
     if stable(lo):
         return lo
     while hi - lo > 1e-6 * hi:
         mid = 0.5 * (lo + hi)
+        if stable(mid):
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
+def minimum_stable_derivative_cutoff(gains: PDGains = PAPER_GAINS,
+                                     fs_hz: float = 10_000.0) -> float | None:
+    """Lowest derivative-filter cutoff, Hz, at which the sampled PD loop is stable at ``fs_hz``.
+
+    A first-order filter on the D term delays the damping it gives; below
+    some cutoff the loop oscillates.  Found by bisection in log-frequency
+    (to 1e-4 relative) between 1 µHz and just below fs/2, assuming one
+    crossing (stable above it).
+
+    Parameters
+    ----------
+    gains : PDGains
+    fs_hz : float
+        Sample rate, Hz.
+
+    Returns
+    -------
+    float or None
+        The cutoff, or ``None`` if no cutoff below fs/2 makes the loop stable.
+
+    Examples
+    --------
+    >>> 0.1 < minimum_stable_derivative_cutoff() < 1.0   # the paper's gains at 10 kHz
+    True
+    """
+    fs_hz = _validate.positive("fs_hz", fs_hz)
+
+    def stable(fc):
+        return is_sampled_loop_stable(gains, fs_hz, fc)
+
+    lo, hi = 1e-6, 0.5 * fs_hz * (1 - 1e-9)
+    if not stable(hi):
+        return None
+    if stable(lo):
+        return lo
+    while hi / lo > 1 + 1e-4:
+        mid = math.sqrt(lo * hi)
         if stable(mid):
             hi = mid
         else:

@@ -11,13 +11,21 @@ from __future__ import annotations
 
 import csv
 import os
+import stat
 import tempfile
 from dataclasses import dataclass
+from decimal import Decimal
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Record", "read_record", "write_record", "write_simulation_csv"]
+from . import _validate
+
+_EPOCH_S = 1e6
+"""A first time stamp beyond this (11.6 days) is a clock time: ``t`` is referred to it."""
+
+__all__ = ["Record", "read_record", "write_record", "write_csv", "write_simulation_csv",
+           "check_output_path", "describe_path"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,6 +93,9 @@ def read_record(path, *, uniform_rtol: float = 1e-4) -> Record:
         stamps that are not increasing and uniform.
     """
     path = str(path)
+    what = describe_path(path)
+    if what is not None:
+        raise ValueError(f"{path}: is {what}, not a CSV file")
     if not os.path.isfile(path):
         raise ValueError(f"{path}: no such file")
     try:
@@ -105,13 +116,19 @@ def read_record(path, *, uniform_rtol: float = 1e-4) -> Record:
     if "t" not in header:
         raise ValueError(f"{path}: no time column 't' in the header ({','.join(header)})")
     data = np.empty((len(rows), len(header)))
+    t_col = header.index("t")
+    t0_text = rows[0][t_col].strip() if rows and len(rows[0]) == len(header) else ""
+    epoch = _is_number(t0_text) and abs(float(t0_text)) > _EPOCH_S
     for n, row in enumerate(rows, start=2):
         if len(row) != len(header):
             raise ValueError(f"{path}: line {n} has {len(row)} fields, the header has {len(header)}")
         for j, cell in enumerate(row):
             try:
-                data[n - 2, j] = float(cell)
-            except ValueError:
+                # clock stamps are referred to the first stamp exactly (in decimal), so that
+                # the float spacing near 1.7e9 s does not read as jitter
+                data[n - 2, j] = (float(Decimal(cell.strip()) - Decimal(t0_text))
+                                  if epoch and j == t_col else float(cell))
+            except (ValueError, ArithmeticError):
                 raise ValueError(f"{path}: line {n}, column {header[j]!r}: "
                                  f"{cell!r} is not a number") from None
     if not np.all(np.isfinite(data)):
@@ -140,8 +157,148 @@ def _is_number(text: str) -> bool:
     return True
 
 
+def describe_path(path) -> str | None:
+    """What a path is when it is not a regular file (``"a folder"``, ``"a device"``, …), else ``None``.
+
+    A symbolic link is followed; a link to nothing is ``"a symbolic link to a missing file"``;
+    a path that does not exist gives ``None``.
+    """
+    path = os.fspath(path)
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        return "a symbolic link to a missing file" if os.path.islink(path) else None
+    except OSError:
+        return None
+    mode = st.st_mode
+    if stat.S_ISREG(mode):
+        return None
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    if stat.S_ISFIFO(mode):
+        return "a named pipe (FIFO)"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "not a regular file"
+
+
+def check_output_path(path, *, name: str = "path") -> Path:
+    """Check, before anything is computed, that ``path`` can be written as a regular file.
+
+    The target may be a new file in an existing folder, an existing regular
+    file, or a symbolic link to one (the link is kept and its target is
+    written).  Refused, with a one-sentence :class:`ValueError` naming the
+    path: an empty name, a folder, a device, a FIFO or socket, a link to a
+    missing file, a missing folder, a name longer than the file system
+    allows, a read-only file, and a folder where no file can be created
+    (read-only file system, no permission, ``/proc``).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+    name : str
+        The parameter or option to name when the path is empty.
+
+    Returns
+    -------
+    pathlib.Path
+        The file that will be replaced (the link's target for a link).
+    """
+    if not isinstance(path, (str, os.PathLike)):
+        raise _validate.ParameterTypeError(
+            f"{{0}} must be a file name (str or path), got {type(path).__name__}", name)
+    text = os.fspath(path)
+    if not str(text).strip():
+        raise _validate.ParameterError("{0} needs a file name, got an empty one", name)
+    what = describe_path(text)
+    if what is not None:
+        raise ValueError(f"{text}: is {what}; give the name of a regular file to write")
+    target = Path(os.path.realpath(text)) if os.path.islink(text) else Path(text)
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise ValueError(f"{text}: the folder {folder} does not exist")
+    try:
+        name_max = os.pathconf(folder, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        name_max = 255
+    size = len(os.fsencode(target.name))
+    if size > name_max:
+        raise ValueError(f"{text[:60]}…: the file name is {size} bytes long; this file system "
+                         f"allows {name_max}")
+    if target.exists() and not os.access(target, os.W_OK):
+        raise ValueError(f"{text}: the file is read-only")
+    try:  # can a file be created there at all (read-only file system, permissions, /proc)?
+        fd, probe = tempfile.mkstemp(prefix=".tmp-", suffix=".probe", dir=folder)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise ValueError(f"{text}: cannot write in {folder} ({exc.strerror or exc})") from None
+    return target
+
+
+def _umask() -> int:
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)  # no /proc: read it by setting it (and restoring it at once)
+    os.umask(mask)
+    return mask
+
+
+def _columns_for_writing(columns: dict):
+    if not isinstance(columns, dict) or not columns:
+        raise _validate.ParameterTypeError("{0} must be a non-empty dict of name -> 1-D array",
+                                           "columns")
+    names = [str(n) for n in columns]
+    arrays = [_validate.real_array(f"column {n!r}", columns[n], finite=False) for n in columns]
+    if len({a.shape for a in arrays}) != 1 or arrays[0].ndim != 1:
+        raise ValueError("all columns must be 1-D arrays of one length")
+    return names, arrays
+
+
+_ROWS_PER_CHUNK = 65_536
+
+
+def write_csv(stream, columns: dict, *, fmt: str = "%.12g") -> None:
+    """Write columns as CSV (a header row, then one row per sample) to an open text stream.
+
+    The one CSV writer: :func:`write_record` uses it on its temporary file,
+    the command line on standard output (``--csv -``).  Rows are formatted in
+    chunks, so the memory it adds stays small whatever the length.
+
+    Parameters
+    ----------
+    stream : file-like
+        Open for writing text.
+    columns : dict of str to array_like
+        Name -> 1-D array, equal lengths.
+    fmt : str
+        printf-style number format.
+    """
+    names, arrays = _columns_for_writing(columns)
+    stream.write(",".join(names) + "\n")
+    n = arrays[0].size
+    for start in range(0, n, _ROWS_PER_CHUNK):
+        block = np.column_stack([a[start:start + _ROWS_PER_CHUNK] for a in arrays])
+        np.savetxt(stream, block, delimiter=",", fmt=fmt)
+
+
 def write_record(path, columns: dict, *, fmt: str = "%.12g") -> None:
     """Write columns (name -> 1-D array, equal lengths) as CSV, atomically.
+
+    The data go to a temporary file beside the target, which then replaces
+    it in one rename: an interrupted or failed write (a full disk, Ctrl-C,
+    SIGTERM) removes the temporary file and leaves the target as it was.
+    Only regular files are written (:func:`check_output_path`): a symbolic
+    link keeps pointing at its target, which receives the data; a device, a
+    folder or a FIFO is refused.  A new file gets the mode ``0666`` less the
+    umask, an existing file keeps its mode (and, for root, its owner).
 
     Parameters
     ----------
@@ -154,22 +311,29 @@ def write_record(path, columns: dict, *, fmt: str = "%.12g") -> None:
     Raises
     ------
     ValueError
-        If the columns differ in length or the folder does not exist.
+        If the columns differ in length or are not real numbers, or the
+        target cannot be written (see :func:`check_output_path`).
+    OSError
+        If writing fails on the way (a full disk, say); nothing is left behind.
     """
-    path = Path(path)
-    names = list(columns)
-    arrays = [np.asarray(columns[n], dtype=float) for n in names]
-    if len({a.shape for a in arrays}) != 1 or arrays[0].ndim != 1:
-        raise ValueError("all columns must be 1-D arrays of one length")
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise ValueError(f"{path}: the folder {folder} does not exist")
+    target = check_output_path(path)
+    names, arrays = _columns_for_writing(columns)
+    folder = target.parent if str(target.parent) else Path(".")
+    try:
+        old = os.stat(target)
+    except FileNotFoundError:
+        old = None
     fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".csv", dir=folder)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            np.savetxt(fh, np.column_stack(arrays), delimiter=",", fmt=fmt,
-                       header=",".join(names), comments="")
-        os.replace(tmp, path)
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+            write_csv(fh, dict(zip(names, arrays)), fmt=fmt)
+        if old is None:
+            os.chmod(tmp, 0o666 & ~_umask())
+        else:
+            os.chmod(tmp, stat.S_IMODE(old.st_mode))
+            if os.geteuid() == 0 and (old.st_uid, old.st_gid) != (0, 0):
+                os.chown(tmp, old.st_uid, old.st_gid)
+        os.replace(tmp, target)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)

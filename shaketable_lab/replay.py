@@ -528,8 +528,7 @@ def replay(command: TableCommand, *, ff_gain: float = 0.0, acceleration_ff: bool
         raise TypeError(f"command must be a TableCommand (see table_command), got "
                         f"{type(command).__name__}")
     ilc_iterations = _validate.whole_number("ilc_iterations", ilc_iterations)
-    if ilc_iterations > 50:
-        raise ValueError(f"ilc_iterations must be at most 50, got {ilc_iterations}")
+    _validate.at_most("ilc_iterations", ilc_iterations, 50)
     for forbidden in ("reference", "fs_hz", "duration_s", "periods", "amplitude_m", "f0_hz"):
         if forbidden in model:
             raise ValueError(f"replay sets {forbidden} from the command; do not pass it")

@@ -83,11 +83,16 @@ class SampledReference:
     f0_hz: float | None = None
 
     def __post_init__(self):
-        r = np.asarray(self.position_m, dtype=float)
+        r = _validate.real_array("position_m", self.position_m, finite=False)
         if r.ndim != 1 or r.size < 3:
-            raise ValueError(f"position_m must be a 1-D array of at least 3 samples, got shape {r.shape}")
+            raise _validate.ParameterError(f"{{0}} must be a 1-D array of at least 3 samples, got "
+                                           f"shape {r.shape}", "position_m")
         if not np.all(np.isfinite(r)):
-            raise ValueError("position_m must contain only finite values")
+            raise _validate.ParameterError("{0} must contain only finite values", "position_m")
+        if not np.any(r):
+            raise _validate.ParameterError("{0} is zero everywhere: a reference must move (the "
+                                           "percentages of the tracking metrics are relative to "
+                                           "its peak)", "position_m")
         object.__setattr__(self, "position_m", r)
         _validate.positive("fs_hz", self.fs_hz)
         if self.f0_hz is not None:
@@ -108,8 +113,12 @@ def as_generator(seed) -> np.random.Generator:
     """A :class:`numpy.random.Generator` from a seed (int) or an existing generator."""
     if isinstance(seed, np.random.Generator):
         return seed
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be a whole number >= 0 or a numpy Generator, got {seed!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise _validate.ParameterTypeError("{0} must be a whole number >= 0 or a numpy "
+                                           f"Generator, got {type(seed).__name__}", "seed")
+    if seed < 0:
+        raise _validate.ParameterError(f"{{0}} must be a whole number >= 0 or a numpy Generator, "
+                                       f"got {_validate.show(seed)}", "seed")
     return np.random.default_rng(int(seed))
 
 

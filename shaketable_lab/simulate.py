@@ -47,6 +47,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
+from numbers import Real
 from typing import Sequence
 
 import numpy as np
@@ -66,7 +67,45 @@ FF_SIGN_SOURCES = ("reference", "measured")
 LUGRE_STEP_FRACTION = 0.2
 """Largest LuGre sub-step h times the fastest non-stiff rate of the stage (see the module notes)."""
 
-__all__ = ["FF_SIGN_SOURCES", "LUGRE_STEP_FRACTION", "LoopSettings", "SimulationResult",
+MAX_AMPLITUDE_M = 1e3
+"""Largest reference amplitude, m: beyond it squares of errors and accelerations leave float64's
+comfortable range long before a physical table would (a shake table's stroke is < 1 m)."""
+
+MAX_CURRENT_A = 1e9
+"""Largest feedforward gain and friction level, A (the paper's are a few A)."""
+
+MAX_NOISE_M = 1e3
+"""Largest sensor-noise amplitude, m."""
+
+
+def run_memory_bytes(n_samples: float, rows: int = 1, stored: int = 3) -> float:
+    """Estimated memory of a run, bytes: what :func:`simulate` and :func:`simulate_batch` allocate.
+
+    Eight bytes per sample for the time, the reference and its two
+    derivatives, the noise and the kernel's working copies (9 arrays of
+    ``n_samples``), and for each stored signal of each row
+    (``rows · stored`` arrays).  Used to refuse a run beyond
+    :func:`~shaketable_lab._validate.memory_budget_bytes` before anything is
+    allocated.
+
+    Parameters
+    ----------
+    n_samples : float
+        Controller samples of the run.
+    rows : int
+        Rows of a batch (1 for :func:`simulate`).
+    stored : int
+        Signals kept per row (x, y, i and the friction force: 4 for :func:`simulate`).
+
+    Examples
+    --------
+    >>> run_memory_bytes(100_000, rows=1, stored=4) / 1e6   # MB for one 10-period run
+    10.4
+    """
+    return 8.0 * float(n_samples) * (9 + rows * stored)
+
+__all__ = ["FF_SIGN_SOURCES", "LUGRE_STEP_FRACTION", "MAX_AMPLITUDE_M", "MAX_CURRENT_A",
+           "MAX_NOISE_M", "run_memory_bytes", "LoopSettings", "SimulationResult",
            "BatchResult", "TrackingMetrics", "simulate", "simulate_batch", "tracking_metrics",
            "delayed_loop_poles", "largest_stable_delay", "lugre_substeps_per_sample"]
 
@@ -195,6 +234,7 @@ def tracking_metrics(r, x, i, amplitude_m: float, start: int = 0) -> TrackingMet
     start : int
         First sample evaluated.
     """
+    amplitude_m = _validate.positive("amplitude_m", amplitude_m)
     err = np.asarray(r)[start:] - np.asarray(x)[start:]
     cur = np.asarray(i)[start:]
     rms = float(np.sqrt(np.mean(err**2)))
@@ -490,27 +530,60 @@ def _reference_peaks(reference, n: int, fs_hz: float) -> tuple[float, float, flo
     return (float(np.max(np.abs(r))), float(np.max(np.abs(rdot))), float(np.max(np.abs(rddot))))
 
 
+def _unstable_loop_error(gains, fs_hz, derivative_cutoff_hz) -> ValueError:
+    """Why the sampled loop is unstable at ``fs_hz``: too low a rate, too high, or the filter."""
+    from .control_design import minimum_stable_derivative_cutoff
+
+    gain_text = f"with K_P = {gains.K_P:.4g}, K_D = {gains.K_D:.4g}"
+    if derivative_cutoff_hz is not None and is_sampled_loop_stable(gains, fs_hz, None):
+        low = minimum_stable_derivative_cutoff(gains, fs_hz)
+        hint = (f"it must exceed {low:.4g} Hz at this sample rate" if low is not None else
+                "no cutoff below fs/2 keeps it stable at this sample rate")
+        return _validate.ParameterError(
+            f"{{0}} = {derivative_cutoff_hz:g} Hz filters the D term so much that the sampled PD "
+            f"loop ({gain_text}) is unstable at fs = {fs_hz:g} Hz: {hint}",
+            "derivative_cutoff_hz")
+    try:
+        limit = minimum_stable_sample_rate(gains, derivative_cutoff_hz)
+    except ValueError as exc:
+        return exc
+    if fs_hz > limit:  # stable in exact arithmetic; float64 rounds the poles onto z = 1
+        return _validate.ParameterError(
+            f"{{0}} = {fs_hz:g} Hz is too high for this model in float64: the sample period "
+            f"{1 / fs_hz:.3g} s rounds the sampled loop's poles onto the unit circle (the "
+            f"loop is stable above {limit:.1f} Hz); lower it", "fs_hz")
+    return _validate.ParameterError(
+        f"{{0}} = {fs_hz:g} Hz is too low for the sampled PD loop to be stable {gain_text}: "
+        f"it must exceed {limit:.1f} Hz", "fs_hz")
+
+
 def _loop_settings(*, plant, gains, reference, amplitude_m, f0_hz, periods, duration_s, fs_hz,
                    noise_m, seed, derivative_cutoff_hz, acceleration_ff, ff_sign, table=None,
                    encoder_resolution_m=None, current_limit_a=None, delay_samples=0,
-                   limits=None) -> tuple:
-    """Validate the loop's options; returns ``(LoopSettings, seed or Generator)``."""
+                   limits=None, rows: int = 1, stored: int = 4) -> tuple:
+    """Validate the loop's options (the run's size included); returns ``(LoopSettings, rng)``."""
     preset = None if table is None else get_table(table)
     if plant is None:
         plant = PAPER_PLANT if preset is None else preset.plant
     if not isinstance(plant, PlantParameters):
-        raise ValueError(f"plant must be a PlantParameters, got {type(plant).__name__}")
+        raise _validate.ParameterTypeError(
+            f"{{0}} must be a PlantParameters, got {type(plant).__name__}", "plant")
     if gains is None:
         gains = design_pd(plant=plant)
     elif not isinstance(gains, PDGains):
-        raise ValueError(f"gains must be a PDGains (see design_pd), got {type(gains).__name__}")
+        raise _validate.ParameterTypeError(
+            f"{{0}} must be a PDGains (see design_pd), got {type(gains).__name__}", "gains")
     fs_hz = _validate.positive("fs_hz", fs_hz)
-    noise_m = _validate.nonnegative("noise_m", noise_m)
-    if not isinstance(acceleration_ff, bool):
-        raise ValueError(f"acceleration_ff must be True or False, got {acceleration_ff!r}")
-    if not isinstance(ff_sign, str) or ff_sign not in FF_SIGN_SOURCES:
-        raise ValueError(f"ff_sign must be one of {', '.join(map(repr, FF_SIGN_SOURCES))}, "
-                         f"got {ff_sign!r}")
+    noise_m = _validate.at_most("noise_m", _validate.nonnegative("noise_m", noise_m),
+                                MAX_NOISE_M, "m")
+    acceleration_ff = _validate.boolean("acceleration_ff", acceleration_ff)
+    if not isinstance(ff_sign, str):
+        raise _validate.ParameterTypeError(f"{{0}} must be a str, got {type(ff_sign).__name__}",
+                                           "ff_sign")
+    if ff_sign not in FF_SIGN_SOURCES:
+        raise _validate.ParameterError(f"{{0}} must be one of "
+                                       f"{', '.join(map(repr, FF_SIGN_SOURCES))}, got "
+                                       f"{_validate.show(ff_sign)}", "ff_sign")
     if limits is None and preset is not None:
         limits = preset.limits
     if limits is not None and not isinstance(limits, TableLimits):
@@ -527,47 +600,67 @@ def _loop_settings(*, plant, gains, reference, amplitude_m, f0_hz, periods, dura
     if reference is None:
         reference = SineReference(amplitude_m=amplitude_m, f0_hz=f0_hz)
     elif not isinstance(reference, (SineReference, SampledReference)):
-        raise ValueError("reference must be a SineReference, a SampledReference or None, "
-                         f"got {type(reference).__name__}")
+        raise _validate.ParameterTypeError(
+            "{0} must be a SineReference, a SampledReference or None, "
+            f"got {type(reference).__name__}", "reference")
     if isinstance(reference, SampledReference) and reference.fs_hz != fs_hz:
-        raise ValueError(f"fs_hz = {fs_hz:g} Hz must equal the sampled reference's rate "
-                         f"{reference.fs_hz:g} Hz")
+        raise _validate.ParameterError(f"{{0}} = {fs_hz:g} Hz must equal the sampled "
+                                       f"reference's rate {reference.fs_hz:g} Hz", "fs_hz")
+    if isinstance(reference, SineReference):
+        _validate.at_most("amplitude_m", float(reference.amplitude_m), MAX_AMPLITUDE_M, "m")
     f0 = reference.f0_hz
-    if f0 is not None:
-        if fs_hz < 2.0 * f0:
-            raise ValueError(f"fs_hz must be at least twice the reference frequency "
-                             f"(>= {2 * f0:g} Hz), got {fs_hz!r}")
-        per_period = _validate.whole_multiple("fs_hz", fs_hz, f0)
-    derivative_filter_coefficient(fs_hz, derivative_cutoff_hz)  # validates the cutoff
-    if not is_sampled_loop_stable(gains, fs_hz, derivative_cutoff_hz):
-        limit = minimum_stable_sample_rate(gains, derivative_cutoff_hz)
-        raise ValueError(f"fs_hz = {fs_hz:g} Hz is too low for the sampled PD loop to be stable "
-                         f"with K_P = {gains.K_P:.4g}, K_D = {gains.K_D:.4g}: "
-                         f"it must exceed {limit:.1f} Hz")
-    if delay_samples > 0 and not _stable_with_delay(gains, fs_hz, derivative_cutoff_hz,
-                                                    delay_samples):
-        rho = float(np.max(np.abs(delayed_loop_poles(gains, fs_hz, derivative_cutoff_hz,
-                                                     delay_samples))))
-        largest = largest_stable_delay(gains, fs_hz, derivative_cutoff_hz)
-        raise ValueError(f"delay_samples = {delay_samples} ({1e3 * delay_samples / fs_hz:.4g} ms) "
-                         f"makes the sampled PD loop unstable (largest pole modulus {rho:.6g}); "
-                         f"at fs = {fs_hz:g} Hz with K_P = {gains.K_P:.4g}, K_D = {gains.K_D:.4g} "
-                         f"the largest stable delay is {largest} samples")
     if duration_s is not None:
         duration_s = _validate.positive("duration_s", duration_s)
         if f0 is not None and duration_s * f0 < 1.0 - 1e-12:
-            raise ValueError(f"duration_s must cover at least one period (>= {1 / f0:g} s), "
-                             f"got {duration_s!r}")
-        n = int(round(duration_s * fs_hz))
+            raise _validate.ParameterError(f"{{0}} must cover at least one period "
+                                           f"(>= {1 / f0:g} s), got {duration_s:g} s",
+                                           "duration_s")
+    elif not isinstance(reference, SampledReference):
+        periods = _validate.whole_number("periods", periods, minimum=1)
+    if f0 is not None:
+        if fs_hz < 2.0 * f0:
+            raise _validate.ParameterError(f"{{0}} must be at least twice the reference "
+                                           f"frequency (>= {2 * f0:g} Hz), got {fs_hz:g} Hz",
+                                           "fs_hz")
+        n_periods = duration_s * f0 if duration_s is not None else (
+            periods if not isinstance(reference, SampledReference) else
+            reference.position_m.size * f0 / fs_hz)
+        per_period = _validate.whole_multiple("fs_hz", fs_hz, f0, n_periods=n_periods)
+    if duration_s is not None:
+        n_float = duration_s * fs_hz
+        what, names = f"{{0}} = {duration_s:g} s at {{1}} = {fs_hz:g} Hz", ("duration_s", "fs_hz")
     elif isinstance(reference, SampledReference):
-        n = reference.position_m.size  # the whole sampled reference
+        n_float = reference.position_m.size  # the whole sampled reference
+        what, names = f"a sampled {{0}} of {n_float} samples", ("reference",)
     else:
-        n = _validate.whole_number("periods", periods, minimum=1) * per_period
+        n_float = float(periods) * per_period
+        what = (f"a run of {{0}} = {_validate.show(periods)} period(s) × {{1}}/{{2}} = "
+                f"{_validate.show(per_period)} samples per period ({n_float:.3g} samples)")
+        names = ("periods", "fs_hz", "f0_hz")
+    _validate.check_memory(run_memory_bytes(n_float, rows, stored), what, *names)
+    n = int(round(n_float))
     if n < 2:
         raise ValueError(f"the run must hold at least 2 samples, got {n}")
     if isinstance(reference, SampledReference) and n > reference.position_m.size:
-        raise ValueError(f"duration_s asks for {n} samples but the reference has "
-                         f"{reference.position_m.size}")
+        raise _validate.ParameterError(f"{{0}} asks for {n} samples but the reference has "
+                                       f"{reference.position_m.size}", "duration_s")
+    derivative_filter_coefficient(fs_hz, derivative_cutoff_hz)  # validates the cutoff
+    if not is_sampled_loop_stable(gains, fs_hz, derivative_cutoff_hz):
+        raise _unstable_loop_error(gains, fs_hz, derivative_cutoff_hz)
+    if delay_samples > 0:
+        largest = largest_stable_delay(gains, fs_hz, derivative_cutoff_hz)
+        if delay_samples > largest:  # one delay margin: every longer delay is unstable too
+            rho = ""
+            if delay_samples <= 4 * largest + 64:  # the poles of a modest delay are cheap
+                rho = float(np.max(np.abs(delayed_loop_poles(gains, fs_hz, derivative_cutoff_hz,
+                                                             delay_samples))))
+                rho = f" (largest pole modulus {rho:.6g})"
+            raise _validate.ParameterError(
+                f"{{0}} = {_validate.show(delay_samples)} "
+                f"({1e3 * delay_samples / fs_hz:.4g} ms) makes the sampled PD loop "
+                f"unstable{rho}; at fs = {fs_hz:g} Hz with K_P = {gains.K_P:.4g}, "
+                f"K_D = {gains.K_D:.4g} the largest stable delay is {largest} samples",
+                "delay_samples")
     if limits is not None:
         peaks = _reference_peaks(reference, n, fs_hz)
         limits.check_reference(position_peak_m=peaks[0], velocity_peak_m_s=peaks[1],
@@ -585,9 +678,46 @@ def _check_friction(friction) -> Friction:
     if friction is None:
         return Coulomb(2.0)
     if not isinstance(friction, Friction):
-        raise ValueError(f"friction must be a Friction model (Coulomb, Viscous, Stribeck, LuGre), "
-                         f"got {type(friction).__name__}")
+        raise _validate.ParameterTypeError(
+            "{0} must be a Friction model (Coulomb, Viscous, Stribeck, LuGre), "
+            f"got {type(friction).__name__}", "friction")
+    for name in ("coulomb_a", "static_a"):
+        _validate.at_most(name, float(getattr(friction, name)), MAX_CURRENT_A, "A",
+                          "the model's current range")
     return friction
+
+
+def _check_store(store) -> tuple:
+    if isinstance(store, str) or not isinstance(store, (tuple, list)):
+        raise _validate.ParameterTypeError(
+            f"{{0}} must be a tuple or list naming 'x', 'y', 'i', got {type(store).__name__}",
+            "store")
+    store = tuple(store)
+    if not store or not all(isinstance(v, str) for v in store) or set(store) - {"x", "y", "i"}:
+        raise _validate.ParameterError("{0} must name one or more of 'x', 'y', 'i', got "
+                                       f"{_validate.show(store)}", "store")
+    return store
+
+
+def _check_ff_gains(ff_gains) -> np.ndarray:
+    if isinstance(ff_gains, (Real, np.floating, np.integer)) and not isinstance(ff_gains, bool):
+        values = [ff_gains]
+    elif isinstance(ff_gains, (list, tuple, np.ndarray)):
+        values = list(np.ravel(np.asarray(ff_gains, dtype=object))) if isinstance(
+            ff_gains, np.ndarray) else list(ff_gains)
+        if isinstance(ff_gains, np.ndarray) and ff_gains.ndim > 1:
+            raise _validate.ParameterError(f"{{0}} must be 1-D, got shape {ff_gains.shape}",
+                                           "ff_gains")
+    else:
+        raise _validate.ParameterTypeError(
+            f"{{0}} must be a number or a list, tuple or 1-D array of numbers, got "
+            f"{type(ff_gains).__name__}", "ff_gains")
+    if not values:
+        raise _validate.ParameterError("{0} must not be empty", "ff_gains")
+    gains = np.array([_validate.nonnegative("ff_gains", v) for v in values], dtype=float)
+    _validate.at_most("ff_gains", float(gains.max()), MAX_CURRENT_A, "A",
+                      "the model's current range")
+    return gains
 
 
 def _run(settings: LoopSettings, seed, ff_gains: np.ndarray, frictions: Sequence[Friction],
@@ -623,6 +753,11 @@ def _run(settings: LoopSettings, seed, ff_gains: np.ndarray, frictions: Sequence
                                      else settings.current_limit_a),
                       delay=settings.delay_samples, store=store)
     out["clipped_fraction"] = out.pop("clipped") / n
+    for name in store:
+        if not np.all(np.isfinite(out[name])):
+            raise ValueError("the simulation left the range of float64 numbers (the state "
+                             "overflowed): the loop's parameters are beyond what the model "
+                             "can represent")
     return t, r, out
 
 
@@ -732,7 +867,8 @@ def simulate(*, ff_gain: float = 0.0, friction: Friction | None = None,
     >>> real.settings.encoder_resolution_m, real.settings.current_limit_a
     (1.55029296875e-06, 15.0)
     """
-    ff_gain = _validate.nonnegative("ff_gain", ff_gain)
+    ff_gain = _validate.at_most("ff_gain", _validate.nonnegative("ff_gain", ff_gain),
+                                MAX_CURRENT_A, "A", "the model's current range")
     friction = _check_friction(friction)
     stribeck_substeps = _validate.whole_number("stribeck_substeps", stribeck_substeps, minimum=1)
     lugre_substeps = _check_lugre_substeps(lugre_substeps)
@@ -743,7 +879,7 @@ def simulate(*, ff_gain: float = 0.0, friction: Friction | None = None,
                                    acceleration_ff=acceleration_ff, ff_sign=ff_sign, table=table,
                                    encoder_resolution_m=encoder_resolution_m,
                                    current_limit_a=current_limit_a, delay_samples=delay_samples,
-                                   limits=limits)
+                                   limits=limits, rows=1, stored=4)
     t, r, out = _run(settings, rng, np.array([ff_gain]), [friction],
                      ("x", "y", "i", "friction"), stribeck_substeps, lugre_substeps)
     return SimulationResult(t, r, out["x"][0], out["y"][0], out["i"][0], out["friction"][0],
@@ -798,13 +934,14 @@ encoder_resolution_m, current_limit_a, delay_samples, limits, lugre_substeps
     >>> b.y.shape
     (2, 20000)
     """
-    gains_arr = np.atleast_1d(np.asarray(ff_gains, dtype=float))
-    if gains_arr.ndim != 1 or gains_arr.size == 0:
-        raise ValueError("ff_gains must be a number or a non-empty 1-D sequence of numbers")
-    if not np.all(np.isfinite(gains_arr)) or np.any(gains_arr < 0):
-        raise ValueError("ff_gains must all be finite and >= 0")
+    gains_arr = _check_ff_gains(ff_gains)
+    store = _check_store(store)
     if friction is None or isinstance(friction, Friction):
         frictions = [_check_friction(friction)] * gains_arr.size
+    elif not isinstance(friction, (list, tuple)):
+        raise _validate.ParameterTypeError(
+            "{0} must be a Friction model, a list or tuple of them, or None, got "
+            f"{type(friction).__name__}", "friction")
     else:
         frictions = [_check_friction(f) for f in friction]
         if len(frictions) == 0:
@@ -823,11 +960,7 @@ encoder_resolution_m, current_limit_a, delay_samples, limits, lugre_substeps
                                    acceleration_ff=acceleration_ff, ff_sign=ff_sign, table=table,
                                    encoder_resolution_m=encoder_resolution_m,
                                    current_limit_a=current_limit_a, delay_samples=delay_samples,
-                                   limits=limits)
-    store = tuple(store)
-    unknown = set(store) - {"x", "y", "i"}
-    if unknown or not store:
-        raise ValueError(f"store must name one or more of 'x', 'y', 'i', got {store!r}")
+                                   limits=limits, rows=gains_arr.size, stored=len(store))
     t, r, out = _run(settings, rng, gains_arr, frictions, store, stribeck_substeps, lugre_substeps)
     return BatchResult(t, r, out.get("x"), out.get("y"), out.get("i"),
                        gains_arr, tuple(frictions), settings, out["clipped_fraction"])

@@ -52,15 +52,16 @@ minimiser is not used.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import _validate
-from .hosidf import DEFAULT_FLOOR_RATIO, HarmonicAnalysis, analyze_simulation
+from .hosidf import DEFAULT_FLOOR_RATIO, MIN_MOTION_RATIO, HarmonicAnalysis, analyze_simulation
 from .simulate import simulate_batch
 
-__all__ = ["COST_METHODS", "hosidf_cost", "TuningResult", "tune_feedforward",
+__all__ = ["COST_METHODS", "COST_LABELS", "hosidf_cost", "TuningResult", "tune_feedforward",
            "zero_cost_band", "cost_weakness_examples", "cost_across_seeds", "optimum_by_method",
            "SeedStudy", "significance_across_seeds", "BandPrediction", "predicted_band_half_width",
            "FeedforwardResidual", "feedforward_residual", "cost_shape_rows"]
@@ -70,8 +71,22 @@ def _g4(v) -> float:
     return float(f"{float(v):.4g}")
 
 
-COST_METHODS = ("paper", "sum", "distortion")
+COST_LABELS = {"paper": "Eq. 7", "sum": "fixed-set sum", "distortion": "harmonic distortion"}
+"""What each cost is, by its ``method`` name (the command line's labels)."""
+
+COST_METHODS = tuple(COST_LABELS)
 """Names accepted by ``method``: Eq. 7, the fixed-set sum, the harmonic distortion."""
+
+
+def _check_method(method) -> str:
+    if not isinstance(method, str):
+        raise _validate.ParameterTypeError(
+            f"{{0}} must be one of {', '.join(COST_METHODS)} (a str), got {type(method).__name__}",
+            "method")
+    if method not in COST_METHODS:
+        raise _validate.ParameterError(f"{{0}} must be one of {', '.join(COST_METHODS)}, got "
+                                       f"{_validate.show(method)}", "method")
+    return method
 
 
 def _relative_higher_harmonics(analysis: HarmonicAnalysis, max_harmonic):
@@ -103,6 +118,16 @@ def hosidf_cost(analysis: HarmonicAnalysis, *, method: str = "paper", max_harmon
     Returns
     -------
     float or numpy.ndarray
+        J; ``inf`` for a record whose output has no fundamental
+        (``HarmonicAnalysis.fundamental_detected`` is ``False``: a table that
+        does not move), whose harmonics relative
+        to :math:`|\\bar Y(\\omega_0)|` mean nothing — never a J = 0 that
+        would read as "perfect".
+
+    Raises
+    ------
+    TypeError
+        If ``analysis`` is not a :class:`~shaketable_lab.hosidf.HarmonicAnalysis`.
 
     Examples
     --------
@@ -114,8 +139,11 @@ def hosidf_cost(analysis: HarmonicAnalysis, *, method: str = "paper", max_harmon
     >>> round(float(hosidf_cost(analyze_harmonics(u, y, fs_hz=1000.0, f0_hz=1.0))), 6)
     0.01
     """
-    if method not in COST_METHODS:
-        raise ValueError(f"method must be one of {', '.join(COST_METHODS)}, got {method!r}")
+    if not isinstance(analysis, HarmonicAnalysis):
+        raise _validate.ParameterTypeError(
+            f"{{0}} must be a HarmonicAnalysis (see analyze_harmonics), got "
+            f"{type(analysis).__name__}", "analysis")
+    method = _check_method(method)
     rel, K = _relative_higher_harmonics(analysis, max_harmonic)
     if method == "paper":
         sig = analysis.significant[..., 2:K + 1]
@@ -127,6 +155,7 @@ def hosidf_cost(analysis: HarmonicAnalysis, *, method: str = "paper", max_harmon
         cost = rel.sum(axis=-1)
     else:
         cost = np.sqrt(np.sum(rel**2, axis=-1))
+    cost = np.where(analysis.fundamental_detected, cost, np.inf)
     return float(cost) if np.ndim(cost) == 0 else cost
 
 
@@ -269,17 +298,38 @@ def tune_feedforward(*, ff_min: float = 0.0, ff_max: float = 30.0, coarse_points
     >>> abs(res.ff_opt - 2.0) < 0.1
     True
     """
+    from .simulate import MAX_CURRENT_A, run_memory_bytes
+
     ff_min = _validate.nonnegative("ff_min", ff_min)
     ff_max = _validate.positive("ff_max", ff_max)
+    _validate.at_most("ff_max", ff_max, MAX_CURRENT_A, "A", "the model's current range")
     if ff_max <= ff_min:
-        raise ValueError(f"ff_max must exceed ff_min = {ff_min:g}, got {ff_max!r}")
+        raise _validate.ParameterError(f"{{0}} must exceed {{1}} = {ff_min:g}, got {ff_max:g}",
+                                       "ff_max", "ff_min")
     coarse_points = _validate.whole_number("coarse_points", coarse_points, minimum=3)
     refine_levels = _validate.whole_number("refine_levels", refine_levels, minimum=0)
     refine_points = _validate.whole_number("refine_points", refine_points, minimum=3)
-    if method not in COST_METHODS:
-        raise ValueError(f"method must be one of {', '.join(COST_METHODS)}, got {method!r}")
+    method = _check_method(method)
+    progress = _validate.callable_or_none("progress", progress)
+    skip_periods = _validate.whole_number("skip_periods", skip_periods)
     if "ff_gains" in simulation or "store" in simulation:
         raise ValueError("tune_feedforward chooses ff_gains and store itself")
+    periods = simulation.get("periods", 10)
+    if simulation.get("duration_s") is None and simulation.get("reference") is None:
+        periods = _validate.whole_number("periods", periods, minimum=1)
+        if periods < skip_periods + 2:
+            raise _validate.ParameterError(
+                f"{{0}} = {periods} is too short to tune: the analysis drops {skip_periods} "
+                f"transient period(s) and needs 2 more; use {{0}} >= {skip_periods + 2}",
+                "periods")
+        fs, f0 = simulation.get("fs_hz", 10_000.0), simulation.get("f0_hz", 1.0)
+        if (isinstance(fs, (int, float)) and isinstance(f0, (int, float)) and f0 > 0
+                and math.isfinite(fs / f0)):
+            rows = coarse_points + 1
+            _validate.check_memory(
+                run_memory_bytes(float(periods) * fs / f0, rows, 1) * 2,  # y and its spectra
+                f"tuning on {{0}} = {coarse_points} + 1 runs at once, each {periods} periods of "
+                f"{fs / f0:.6g} samples", "coarse_points", "periods", "fs_hz", "f0_hz")
     planned = coarse_points + (ff_min > 0) + refine_levels * refine_points + 1
     evaluated: dict[float, tuple[float, tuple]] = {}
     state = {"settings": None}
@@ -292,7 +342,11 @@ def tune_feedforward(*, ff_min: float = 0.0, ff_max: float = 30.0, coarse_points
         state["settings"] = batch.settings
         analysis = analyze_simulation(batch, harmonics=harmonics, skip_periods=skip_periods,
                                       eta=eta, floor_ratio=floor_ratio)
-        costs = np.atleast_1d(hosidf_cost(analysis, method=method))
+        costs = np.atleast_1d(hosidf_cost(analysis, method=method))  # inf: the stage is stuck
+        # the output is the table's position, in the reference's units: one that follows less
+        # than MIN_MOTION_RATIO of the reference does not move either
+        still = analysis.amplitude[..., 1] < MIN_MOTION_RATIO * np.abs(analysis.U[..., 1])
+        costs = np.where(np.atleast_1d(still), np.inf, costs)
         sig = analysis.significant
         for j, ff in enumerate(ffs):
             evaluated[ff] = (float(costs[j]), tuple(int(k) for k in np.nonzero(sig[j, 2:])[0] + 2))
@@ -305,6 +359,12 @@ def tune_feedforward(*, ff_min: float = 0.0, ff_max: float = 30.0, coarse_points
 
     grid0 = np.linspace(ff_min, ff_max, coarse_points)
     evaluate(np.append(grid0, 0.0))
+    grid, cost = table()
+    if not np.any(np.isfinite(cost)):
+        raise ValueError(
+            f"the stage does not move at any FF in [{ff_min:g}, {ff_max:g}] A: the output has "
+            "no fundamental above the noise floor (friction exceeds the drive), so no FF* can "
+            "be chosen; lower the friction or raise ff_max")
     for _ in range(refine_levels):
         grid, cost = table()
         band = zero_cost_band(grid, cost) if cost.min() == 0.0 else None

@@ -88,7 +88,7 @@ def test_reproduce_writes_figures(tmp_path):
     (["simulate", "--noise", "-1"], "--noise"),
     (["simulate", "--fs", "abc"], "invalid float"),
     (["simulate", "--bogus"], "unrecognized"),
-    (["tune", "--ff-min", "5", "--ff-max", "1"], "ff_max"),
+    (["tune", "--ff-min", "5", "--ff-max", "1"], "--ff-max must exceed --ff-min = 5"),
     (["analyze", "missing.csv", "--f0", "1"], "no such file"),
     (["analyze", "x.csv"], "--f0"),
     (["frobnicate"], "invalid choice"),
@@ -329,7 +329,7 @@ def test_replay_at2_file_and_synthetic(tmp_path):
     (["--record", "missing.AT2"], "no such file"),
     (["--record", "plain.txt"], "give --dt"),
     (["--record", "elcentro", "--time-scale", "0"], "--time-scale"),
-    (["--record", "elcentro", "--ilc-iterations", "99"], "--ilc-iterations (ilc_iterations) must be at most 50"),
+    (["--record", "elcentro", "--ilc-iterations", "99"], "--ilc-iterations must be at most 50"),
     (["--synthetic", "kanai-tajimi", "--pga", "-1"], "--pga"),
     (["--record", "elcentro", "--scale", "1", "--fit-stroke"], "not allowed with"),
 ])

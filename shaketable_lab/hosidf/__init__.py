@@ -64,8 +64,9 @@ cutting, single-sided spectra), ``analysis`` (H_k, Eq. 3–6 and the F-test), ``
 """
 
 from .spectra import cut_periods, single_sided_spectra
-from .analysis import (DEFAULT_FLOOR_RATIO, HarmonicAnalysis, NotASinusoidWarning,
-                       analyze_harmonics, analyze_simulation, f_critical)
+from .analysis import (DEFAULT_FLOOR_RATIO, MIN_MOTION_RATIO, HarmonicAnalysis,
+                       NotASinusoidWarning, analyze_harmonics, analyze_simulation,
+                       check_fundamental, f_critical)
 from .static import static_hosidf
 from .noise_calibration import calibration, flagged_fraction, noise_only_analysis, with_eta
 from .closed_loop import (NoiseFloorPrediction, calibration_rows, closed_loop_calibration,
@@ -74,7 +75,7 @@ from .closed_loop import (NoiseFloorPrediction, calibration_rows, closed_loop_ca
 
 __all__ = ["HarmonicAnalysis", "cut_periods", "single_sided_spectra", "f_critical",
            "analyze_harmonics", "analyze_simulation", "static_hosidf", "NotASinusoidWarning",
-           "DEFAULT_FLOOR_RATIO", "noise_only_analysis", "flagged_fraction", "calibration",
+           "DEFAULT_FLOOR_RATIO", "MIN_MOTION_RATIO", "check_fundamental", "noise_only_analysis", "flagged_fraction", "calibration",
            "with_eta", "closed_loop_noise_analysis", "closed_loop_calibration",
            "NoiseFloorPrediction", "closed_loop_noise_floor", "noise_floor_rows",
            "calibration_rows"]

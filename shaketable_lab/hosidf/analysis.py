@@ -15,13 +15,13 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from scipy import stats
+from scipy import special  # the F distribution without scipy.stats' 1 s import
 
 from .. import _validate
 from .spectra import cut_periods, single_sided_spectra
 
-__all__ = ["DEFAULT_FLOOR_RATIO", "NotASinusoidWarning", "f_critical", "HarmonicAnalysis",
-           "analyze_harmonics", "analyze_simulation"]
+__all__ = ["DEFAULT_FLOOR_RATIO", "MIN_MOTION_RATIO", "NotASinusoidWarning", "f_critical",
+           "HarmonicAnalysis", "check_fundamental", "analyze_harmonics", "analyze_simulation"]
 
 
 DEFAULT_FLOOR_RATIO = 1e-9
@@ -52,7 +52,7 @@ def f_critical(eta: float, n_periods: int) -> float:
     """
     eta = _validate.in_open_interval("eta", eta, 0.0, 1.0)
     n_periods = _validate.whole_number("n_periods", n_periods, minimum=2)
-    return float(stats.f.ppf(eta, 2, 2 * (n_periods - 1)))
+    return float(special.fdtri(2, 2 * (n_periods - 1), eta))
 @dataclass(frozen=True, eq=False)
 class HarmonicAnalysis:
     """HOSIDFs and noise statistics of one record (or a batch of records).
@@ -146,6 +146,25 @@ class HarmonicAnalysis:
         return _frozen(passed)
 
     @cached_property
+    def fundamental_detected(self) -> np.ndarray:
+        """Whether the output has a fundamental at all (per record; the one no-motion check).
+
+        ``True`` where :math:`\\bar Y(\\omega_0)` passes Eq. 8 (its SNR above
+        the threshold) and stands above round-off: :math:`|\\bar Y(\\omega_0)|`
+        greater than ``max(floor_ratio, 1e-12)`` times the largest bin
+        :math:`|\\bar Y(k\\omega_0)|`, DC included.  ``False`` for a table that
+        does not move (an output that is zero, constant, or noise only), whose
+        harmonics relative to the fundamental would be meaningless; see
+        :func:`check_fundamental`.
+        """
+        amp = self.amplitude
+        scale = amp.max(axis=-1)
+        with np.errstate(invalid="ignore"):
+            passed = (self.snr[..., 1] > self.threshold) & (
+                amp[..., 1] > max(self.floor_ratio, _ROUNDOFF_RATIO) * scale)
+        return _frozen(np.asarray(passed & (amp[..., 1] > 0)))
+
+    @cached_property
     def H(self) -> np.ndarray:
         """HOSIDFs :math:`H_k = \\bar Y(k\\omega_0)/\\bar U(\\omega_0)^k`, units output/input^k."""
         return _frozen(self.Y / self.U[..., 1:2] ** self.k)
@@ -167,6 +186,71 @@ class HarmonicAnalysis:
                 "significant": bool(sig[k]),
             })
         return rows
+
+
+def check_fundamental(analysis: HarmonicAnalysis, *, name: str = "y",
+                      reference_ratio: float | None = None) -> None:
+    """Refuse a record whose output has no fundamental: the table does not move.
+
+    The one degenerate-signal check of the package (analysis, tuning,
+    measured records and the lab call it): without a fundamental every
+    harmonic ratio, every cost and every HOSIDF is meaningless, so a number
+    must not be reported.
+
+    Parameters
+    ----------
+    analysis : HarmonicAnalysis
+        One record (no batch axis).
+    name : str
+        The output, for the message (a column name, say).
+    reference_ratio : float or None
+        Also refuse when :math:`|\\bar Y(\\omega_0)| <` ``reference_ratio`` ·
+        :math:`|\\bar U(\\omega_0)|` — for an output in the input's units (the
+        table's position against its reference), where the stage follows
+        less than that fraction of the command.  ``None``: no such check.
+
+    Raises
+    ------
+    ValueError
+        Saying that the stage does not move, with :math:`|\\bar Y(\\omega_0)|`
+        and what it was compared with.
+    """
+    if not isinstance(analysis, HarmonicAnalysis):
+        raise _validate.ParameterTypeError(
+            f"{{0}} must be a HarmonicAnalysis, got {type(analysis).__name__}", "analysis")
+    if analysis.Y.ndim != 1:
+        raise _validate.ParameterError("{0} must be a single record, not a batch", "analysis")
+    y1 = float(analysis.amplitude[1])
+    u1 = float(np.abs(analysis.U[1]))
+    if not bool(analysis.fundamental_detected):
+        floor = float(np.sqrt(analysis.variance[1] * analysis.threshold))
+        raise ValueError(
+            f"{name}: the output has no fundamental at f0 = {analysis.f0_hz:g} Hz "
+            f"(|Y_1| = {y1:.3g}, detection threshold {floor:.3g}, largest bin "
+            f"{float(analysis.amplitude.max()):.3g}): the stage does not move (is the friction "
+            "beyond what the drive can give, or the output column constant?); no HOSIDF or "
+            "cost can be computed")
+    if reference_ratio is not None and y1 < reference_ratio * u1:
+        raise ValueError(
+            f"{name}: the stage hardly moves: |Y_1| = {y1:.3g} is {100 * y1 / u1:.3g} % of the "
+            f"reference's |U_1| = {u1:.3g} (below {100 * reference_ratio:g} %); friction "
+            "exceeds the drive, and no HOSIDF or cost would mean anything")
+
+
+_ROUNDOFF_RATIO = 1e-12
+"""Bins below this fraction of a record's largest bin are round-off, not signal."""
+
+MIN_MOTION_RATIO = 1e-3
+"""A stage that follows less than this fraction of its reference's fundamental counts as not moving."""
+
+
+def _check_input_has_fundamental(U: np.ndarray, name: str = "u") -> None:
+    fundamental = np.abs(U[..., 1])
+    scale = np.abs(U).max(axis=-1)
+    if np.any(~(fundamental > _ROUNDOFF_RATIO * scale)) or np.any(fundamental == 0):
+        raise _validate.ParameterError(
+            f"{{0}} has no component at f0 (|U_1| = {float(np.min(fundamental)):.3g}): a constant "
+            "or zero input cannot excite the system, and H_k = Y_k/U_1^k is undefined", name)
 
 
 def _check_input_is_sinusoid(U: np.ndarray, tolerance: float = 0.01) -> None:
@@ -216,7 +300,11 @@ def analyze_harmonics(u, y, *, fs_hz: float, f0_hz: float, harmonics: int = 10,
     ------
     ValueError
         For mismatched or non-finite records, fewer than 2 periods, a
-        non-integer fs/f0, K outside 2…fs/(2f0), or η outside (0, 1).
+        non-integer fs/f0, K outside 2…fs/(2f0), η outside (0, 1), or an
+        input without a component at f0 (constant or zero).
+    TypeError
+        For records that are not real numbers (complex, strings) or a
+        ``check_input`` that is not ``True``/``False``.
 
     Examples
     --------
@@ -236,15 +324,14 @@ def analyze_harmonics(u, y, *, fs_hz: float, f0_hz: float, harmonics: int = 10,
     if K * f0_hz >= fs_hz / 2.0:
         raise ValueError(f"harmonics = {K} at f0 = {f0_hz:g} Hz reaches the Nyquist limit "
                          f"fs/2 = {fs_hz / 2:g} Hz: K·f0 must stay below it")
-    u = np.asarray(u, dtype=float)
-    y = np.asarray(y, dtype=float)
+    check_input = _validate.boolean("check_input", check_input)
+    u = _validate.real_array("u", u)
+    y = _validate.real_array("y", y)
     if u.ndim != 1 or y.shape[-1] != u.size:
-        raise ValueError(f"u must be 1-D and y must end with the same length; got {u.shape}, {y.shape}")
-    for name, arr in (("u", u), ("y", y)):
-        if not np.all(np.isfinite(arr)):
-            raise ValueError(f"{name} must contain only finite values (no NaN or inf)")
+        raise _validate.ParameterError(f"{{0}} must be 1-D and {{1}} must end with the same "
+                                       f"length; got {u.shape}, {y.shape}", "u", "y")
     skip_periods = _validate.whole_number("skip_periods", skip_periods)
-    P = _validate.whole_multiple("fs_hz", fs_hz, f0_hz)
+    P = _validate.whole_multiple("fs_hz", fs_hz, f0_hz, n_periods=u.size * f0_hz / fs_hz)
     N = u.size // P - skip_periods
     if N < 2:
         raise ValueError(f"at least 2 whole periods are needed after skipping {skip_periods}; "
@@ -254,6 +341,7 @@ def analyze_harmonics(u, y, *, fs_hz: float, f0_hz: float, harmonics: int = 10,
     kw = dict(fs_hz=fs_hz, f0_hz=f0_hz, first_period=skip_periods, t0_s=t0_s)
     U = single_sided_spectra(up, K, **kw)
     Y = single_sided_spectra(yp, K, **kw)
+    _check_input_has_fundamental(U.mean(axis=-2))
     if check_input:
         _check_input_is_sinusoid(U.mean(axis=-2))
     return HarmonicAnalysis(f0_hz, fs_hz, np.arange(K + 1), N, eta, floor_ratio, U, Y)
@@ -274,6 +362,10 @@ def analyze_simulation(result, *, harmonics: int = 10, skip_periods: int = 1,
     -------
     HarmonicAnalysis
     """
+    if not hasattr(result, "settings") or not hasattr(result, "y"):
+        raise _validate.ParameterTypeError(
+            f"{{0}} must be a SimulationResult or BatchResult, got {type(result).__name__}",
+            "result")
     f0 = result.settings.f0_hz
     if f0 is None:
         raise ValueError("the simulation's reference has no f0_hz; HOSIDFs need a periodic excitation")

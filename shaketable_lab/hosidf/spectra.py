@@ -43,8 +43,8 @@ def cut_periods(signal, fs_hz: float, f0_hz: float, skip_periods: int = 1) -> np
     fs_hz = _validate.positive("fs_hz", fs_hz)
     f0_hz = _validate.positive("f0_hz", f0_hz)
     skip_periods = _validate.whole_number("skip_periods", skip_periods)
-    P = _validate.whole_multiple("fs_hz", fs_hz, f0_hz)
-    x = np.asarray(signal, dtype=float)
+    x = _validate.real_array("signal", signal, finite=False)
+    P = _validate.whole_multiple("fs_hz", fs_hz, f0_hz, n_periods=x.shape[-1] * f0_hz / fs_hz)
     n_periods = x.shape[-1] // P - skip_periods
     if n_periods < 1:
         raise ValueError(f"the signal holds {x.shape[-1] // P} whole periods of {P} samples; "
