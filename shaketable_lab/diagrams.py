@@ -1,14 +1,16 @@
 """The paper's schematic figures, drawn from code: Fig. 1, 2, 3 and 4.
 
-Each function returns a :class:`matplotlib.figure.Figure`; nothing here
-computes results.
+Each function returns a :class:`matplotlib.figure.Figure` with a
+one-sentence description attached as its alt text; nothing here computes
+results.
 """
 
 from __future__ import annotations
 
 from matplotlib.patches import Circle, FancyArrowPatch, FancyBboxPatch, Polygon, Rectangle
 
-from .style import COLORS, figure_style, new_figure
+from .result_table import format_number
+from .style import COLORS, figure_style, new_figure, set_alt_text
 
 __all__ = ["fig1_hosidf_fft", "fig2_tuning_flowchart", "fig3_shake_table", "fig4_block_diagram"]
 
@@ -89,7 +91,10 @@ def fig1_hosidf_fft():
         _arrow(ax, (10.3, 3.35), (10.3, 2.65))
         ax.text(6, 0.35, "The generator reproduces the steady-state output harmonic by harmonic; "
                 "the FFT of the measured u and y estimates each $H_k$.", ha="center", fontsize=8)
-    return fig
+    return set_alt_text(fig, (
+        "Fig. 1 block diagram: a sinusoidal input u = γ cos(ω0 t + φ0) drives a stable single-input "
+        "nonlinear system, modelled as a virtual harmonic generator of branches k = 0, 1, 2 … K, each γ^k cos(k(ω0 t + φ0)) weighted by H_k and summed into y, while the "
+        "FFT of each period of the measured u and y estimates H_k = Y(kω0)/U(ω0)^k"))
 
 
 def fig2_tuning_flowchart():
@@ -127,16 +132,31 @@ def fig2_tuning_flowchart():
         _arrow(ax, (4.0, 2.55), (4.0, 2.25), "no", offset=(0.3, -0.15))
         _box(ax, 4.0, 0.6, 5.0, 0.75, "FF* = argmin J (middle of a J = 0 band)", COLORS["nonlinear"])
         _arrow(ax, (4.0, 1.35), (4.0, 0.98))
-    return fig
+    return set_alt_text(fig, (
+        f"Fig. 2 flowchart of the feedforward design: {len(steps)} steps in a column (start at FF = 0, "
+        "run N + 1 periods, drop the first and FFT each period, average and test significance by Eq. 3–4 "
+        "and 8, compute J over the significant k ≥ 2 by Eq. 7), then a loop to the next FF on the grid "
+        "with the same noise seed, a refinement around the best FF, and FF* = argmin J"))
 
 
-def fig3_shake_table():
+def fig3_shake_table(plant=None):
     """Fig. 3: schematic of the shake table (stage, motor, lead screw, encoder, accelerometer).
+
+    Parameters
+    ----------
+    plant : PlantParameters or None
+        Whose numbers the drawing states (default
+        :data:`~shaketable_lab.plant.PAPER_PLANT`).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
+    from .plant import PAPER_PLANT
+
+    plant = PAPER_PLANT if plant is None else plant
+    pitch, kt = format_number(plant.screw_pitch_m_per_rev, 4), format_number(plant.torque_constant_nm_per_a, 3)
+    load, mass = format_number(plant.load_mass_kg, 4), format_number(plant.total_mass_kg, 4)
     with figure_style():
         fig, ax = _canvas(12, 6, (10, 5))
         ax.set_xlim(-1.0, 12.0)  # room for the motor and encoder left of the base
@@ -151,21 +171,24 @@ def fig3_shake_table():
         ax.plot([0.9, 11.0], [1.75, 1.75], color="#444444", lw=3)
         for x in range(2, 11):
             ax.plot([x, x + 0.3], [1.6, 1.9], color="#777777", lw=1)
-        ax.text(8.8, 1.25, "lead screw, $P_b$ = 0.0127 m/rev", fontsize=8)
+        ax.text(8.8, 1.25, f"lead screw, $P_b$ = {pitch} m/rev", fontsize=8)
         # motor and encoder
         ax.add_patch(Rectangle((-0.2, 1.3), 1.1, 0.9, fc="#8fa8c8", ec="#333333"))
-        ax.text(0.35, 2.45, "BLDC motor\n$K_t$ = 0.360 N·m/A", ha="center", fontsize=8)
+        ax.text(0.35, 2.45, f"BLDC motor\n$K_t$ = {kt} N·m/A", ha="center", fontsize=8)
         ax.add_patch(Rectangle((-0.55, 1.45), 0.35, 0.6, fc="#f2d06b", ec="#333333"))
         ax.text(-0.4, 1.0, "encoder", ha="center", fontsize=8)
         # stage with load and accelerometer
         ax.add_patch(Rectangle((4.2, 2.2), 3.2, 1.2, fc="#d9e4f2", ec="#333333"))
         ax.text(5.8, 2.75, "stage (linear bearings)", ha="center", fontsize=8)
         ax.add_patch(Rectangle((4.8, 3.4), 2.0, 0.9, fc="#c9b79c", ec="#333333"))
-        ax.text(5.8, 3.85, "load 7.26 kg", ha="center", fontsize=8)
+        ax.text(5.8, 3.85, f"load {load} kg", ha="center", fontsize=8)
         ax.add_patch(Rectangle((6.95, 3.4), 0.35, 0.35, fc="#e377c2", ec="#333333"))
         ax.text(7.6, 3.55, "accelerometer", fontsize=8, va="center")
-        _arrow(ax, (5.0, 4.9), (6.6, 4.9), "x (position), total moving mass $M_t$ = 15 kg")
-    return fig
+        _arrow(ax, (5.0, 4.9), (6.6, 4.9), f"x (position), total moving mass $M_t$ = {mass} kg")
+    return set_alt_text(fig, (
+        f"Fig. 3 schematic of the shake table, not to scale: a BLDC motor (K_t = {kt} N·m/A) with an encoder "
+        f"turns a lead screw (P_b = {pitch} m/rev) that moves the stage along two guide shafts on a base; the "
+        f"stage carries a {load} kg load and an accelerometer, and the total moving mass is M_t = {mass} kg"))
 
 
 def _sampler(ax, x, y, text):
@@ -237,4 +260,9 @@ def fig4_block_diagram():
         ax.plot([5.55, 5.8], [4.8, 4.8], color="#333333", lw=1.0)
         _arrow(ax, (5.8, 4.8), (5.8, 3.18))
         ax.text(5.92, 4.0, "$u_{FF}$", fontsize=8)
-    return fig
+    return set_alt_text(fig, (
+        "Fig. 4 block diagram of the sampled loop: the controller, sampled at f_s, subtracts the sampled "
+        "measurement y_k from the reference r_k, applies PD K_P + K_D(1 − z⁻¹)/T and adds the feedforward "
+        "FF·sgn(ṙ_k); a zero-order hold drives the plant 1/(K_f s²) (Eq. 9), from whose current Coulomb "
+        "friction F_c sgn(ẋ) is subtracted (stuck while |i| ≤ F_c), and sensor noise n adds to the "
+        "position x to give y"))

@@ -170,3 +170,181 @@ def test_noise_figures_render_with_units():
 
 def fig_png_ok(fig):
     return figure_png(fig)[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# -- alt text: one sentence with the figure's key numbers ------------------------------------------
+
+_PREFIX = {"p": 1e-12, "n": 1e-9, "µ": 1e-6, "m": 1e-3, "": 1.0, "k": 1e3, "M": 1e6}
+_SUPER = str.maketrans("⁻⁰¹²³⁴⁵⁶⁷⁸⁹", "-0123456789")
+_NUMBER = r"(?<![\d.])([−-]?\d+(?:\.\d+)?)(?!\d)(?: × 10([⁻⁰¹²³⁴⁵⁶⁷⁸⁹]+))?"
+_UNIT_AFTER = r"\s?(?:[pnµmkM]?(?:m|A|s|Hz|V|N|W|rad)|g|kg|dB|%)(?![A-Za-z])"
+
+
+def stated_values(text, unit=""):
+    """Every number the text states in ``unit`` (any SI prefix), converted to the base unit."""
+    import re
+
+    if unit in ("", "%"):
+        pattern = _NUMBER + (r"\s?%" if unit == "%" else "(?!" + _UNIT_AFTER + ")")
+        found = [(m.group(1), m.group(2), "") for m in re.finditer(pattern, text)]
+    else:
+        pattern = _NUMBER + r"\s?(p|n|µ|m|k|M)?" + re.escape(unit) + r"(?![A-Za-z/²])"
+        found = [(m.group(1), m.group(2), m.group(3) or "") for m in re.finditer(pattern, text)]
+    values = []
+    for mantissa, exp, prefix in found:
+        v = float(mantissa.replace("−", "-"))
+        if exp:
+            v *= 10.0 ** int(exp.translate(_SUPER))
+        values.append(v * _PREFIX[prefix])
+    return values
+
+
+def assert_states(text, value, unit="", rtol=0.006, atol=0.0):
+    """The text states ``value`` (in ``unit``) to its printed digits (3 significant: 0.5 %)."""
+    values = stated_values(text, unit)
+    assert any(abs(v - value) <= rtol * abs(value) + atol for v in values), (
+        f"{value:g} {unit} not stated in: {text!r} (found {values})")
+
+
+def assert_one_sentence(text):
+    import re
+
+    assert isinstance(text, str) and 20 <= len(text) <= 600, text
+    assert text[0].isupper() and text.endswith("."), text
+    assert "\n" not in text and "  " not in text, text
+    assert not re.search(r"(?<!Eq)(?<!Fig)[.!?]\s+[A-Z]", text[:-1]), f"more than one sentence: {text!r}"
+    assert "nan" not in text.lower().split() and "<Figure" not in text, text
+
+
+@pytest.fixture(scope="module")
+def all_figures(runs):
+    return _figures(runs)
+
+
+def test_every_figure_describes_itself_in_one_sentence(all_figures):
+    from shaketable_lab.style import alt_text
+
+    for name, fig in all_figures.items():
+        assert_one_sentence(alt_text(fig))
+
+
+def test_fig5_alt_states_the_summed_harmonics_before_and_after(runs, all_figures):
+    from shaketable_lab.style import alt_text
+
+    _, _, a_off, a_on = runs
+    text = alt_text(all_figures["fig5"])
+    K = int(a_off.k[-1])
+    assert_states(text, float(np.sum(np.abs(a_off.Y[2:K + 1]))), "m")
+    assert_states(text, float(np.sum(np.abs(a_on.Y[2:K + 1]))), "m")
+    assert_states(text, float(abs(a_on.Y[1])), "m")  # the fundamental
+    assert f"{int(a_off.significant[2:K + 1].sum())} significant" in text
+
+
+def test_fig6_and_tracking_alt_state_the_peak_error_of_the_last_period(runs, all_figures):
+    from shaketable_lab.style import alt_text
+
+    off, on, _, _ = runs
+    last = off.t >= off.t[-1] - 1.0 + 0.5 / off.fs_hz  # the last 1 s period of the 1 Hz record
+    for name in ("fig6", "tracking"):
+        text = alt_text(all_figures[name])
+        assert_states(text, float(np.max(np.abs(off.r - off.x)[last])), "m")
+        assert_states(text, float(np.max(np.abs(on.r - on.x)[last])), "m")
+
+
+def test_other_alts_state_their_numbers(runs, all_figures):
+    from scipy import stats
+
+    from shaketable_lab.control_design import closed_loop_transfer_function, step_response
+    from shaketable_lab.style import alt_text
+
+    t, x = step_response(closed_loop_transfer_function())
+    assert_states(alt_text(all_figures["step"]), 100 * (np.max(x) - 1.0), "%")
+    assert_states(alt_text(all_figures["static"]), 4 / np.pi)  # |H_1| of sgn at unit amplitude
+    assert_states(alt_text(all_figures["static"]), 4 / (3 * np.pi))  # |H_3|
+    cal = noise_only_analysis(n_trials=200)
+    snr = cal.snr[:, 2:].ravel()
+    crit = stats.f.ppf(0.95, 2, 2 * (cal.n_periods - 1))
+    assert_states(alt_text(all_figures["ftest"]), 100 * np.mean(snr > crit), "%")
+    friction = alt_text(all_figures["friction"])
+    assert_states(friction, Coulomb().coulomb_a, "A") and assert_states(friction, Stribeck().static_a, "A")
+    cost = alt_text(all_figures["cost"])
+    tuning = tune_feedforward(ff_max=4.0, coarse_points=9, refine_levels=1, periods=4, noise_m=1e-5)
+    assert_states(cost, tuning.ff_opt, "A")
+    assert_states(cost, float(tuning.cost[np.argmin(tuning.ff_grid)]))
+
+
+def test_explorer_alt_follows_each_update(runs):
+    off, on, a_off, a_on = runs
+    fig = figures.ExplorerFigure()
+    grid, cost = np.linspace(0, 4, 5), np.array([1e-3, 5e-4, 0.0, 5e-4, 1e-3])
+    fig.update(off, on, a_off, a_on, grid, cost, 2.0)
+    first = fig.alt_text
+    assert_one_sentence(first)
+    assert_states(first, 2.0, "A") and assert_states(first, float(np.sum(a_on.amplitude[2:11])), "m")
+    fig.update(off, off, a_off, a_off, grid, cost, 0.0)
+    assert fig.alt_text != first
+    assert_states(fig.alt_text, float(np.sum(a_off.amplitude[2:11])), "m")
+
+
+def test_diagram_alts_state_the_plant_they_draw():
+    from shaketable_lab.plant import PAPER_PLANT, PlantParameters
+    from shaketable_lab.style import alt_text
+
+    for fn in (diagrams.fig1_hosidf_fft, diagrams.fig2_tuning_flowchart, diagrams.fig3_shake_table,
+               diagrams.fig4_block_diagram):
+        text = alt_text(fn())
+        assert_one_sentence(text)
+        assert text.startswith("Fig. " + fn.__name__[3])
+    text = alt_text(diagrams.fig3_shake_table())
+    assert_states(text, PAPER_PLANT.load_mass_kg, "kg")
+    assert_states(text, PAPER_PLANT.total_mass_kg, "kg")
+    other = alt_text(diagrams.fig3_shake_table(PlantParameters(load_mass_kg=3.5)))
+    assert_states(other, 3.5, "kg")
+
+
+def test_display_bundle_carries_the_sentence_as_alt(all_figures):
+    import base64
+    import html
+    import io
+    import re
+
+    from PIL import Image
+
+    from shaketable_lab.style import alt_text, figure_mimebundle
+
+    fig = all_figures["fig5"]
+    data, metadata = figure_mimebundle(fig)
+    text = alt_text(fig)
+    assert metadata["image/png"]["alt"] == text and data["text/plain"] == text
+    img = re.fullmatch(r'<img class="shaketable-figure" src="data:image/png;base64,([^"]+)" alt="([^"]*)">',
+                       data["text/html"])
+    assert img and html.unescape(img.group(2)) == text
+    assert img.group(1) == data["image/png"]
+    shown = np.asarray(Image.open(io.BytesIO(base64.b64decode(data["image/png"]))).convert("RGB"), int)
+    full = np.asarray(Image.open(io.BytesIO(figure_png(fig))).convert("RGB"), int)
+    assert shown.shape == full.shape
+    off = np.abs(shown - full).max(axis=2)
+    assert np.mean(off > 8) < 0.02 and np.percentile(off, 99.5) <= 24  # 256 colours, faithful
+
+
+def test_ipython_displays_figures_with_their_alt():
+    from IPython.core.interactiveshell import InteractiveShell
+
+    from shaketable_lab.style import alt_text, new_figure, set_alt_text
+
+    shell = InteractiveShell.instance()
+    fig, ax = new_figure()
+    ax.plot([0, 1], [0, 2])
+    ax.set_xlabel("time t, s")
+    ax.set_ylabel("position x, m")
+    ax.set_title("a ramp")
+    data, md = shell.display_formatter.format(fig)
+    assert "a ramp" in md["image/png"]["alt"] and "position x, m" in data["text/html"]  # the fallback
+    set_alt_text(fig, "a ramp from 0 m to 2 m in 1 s")
+    data, md = shell.display_formatter.format(fig)
+    assert md["image/png"]["alt"] == alt_text(fig) == "A ramp from 0 m to 2 m in 1 s."
+    assert 'alt="A ramp from 0 m to 2 m in 1 s."' in data["text/html"]
+    with pytest.raises(ValueError, match="text"):
+        set_alt_text(fig, "  ")
+    with pytest.raises(TypeError, match="fig"):
+        set_alt_text("not a figure", "a sentence")

@@ -13,7 +13,8 @@ import os
 
 import numpy as np
 
-from ..style import COLORS, figure_style, new_figure
+from ..style import COLORS, alt_text, figure_style, new_figure, set_alt_text
+from ._text import and_list, clauses, num, plural, q, span
 
 __all__ = [
     "HarmonicPlot", "TimeResponsePlot", "fig5_harmonics", "fig6_time_response",
@@ -21,8 +22,32 @@ __all__ = [
     "f_test_figure", "static_hosidf_figure", "friction_figure", "tracking_comparison_figure",
     "stick_slip_figure", "save_paper_figures", "ExplorerFigure",
 ]
+# Every figure function attaches a one-sentence description of what it shows, with
+# its key numbers computed from the data drawn: see shaketable_lab.style.alt_text.
 
 _TINY = 1e-12  # m: where exact zeros are drawn on a log axis
+
+
+def _higher_harmonics(analysis, K: int):
+    """Sum of |Ȳ(kω0)|, k = 2…K, m, and how many of them are significant."""
+    return float(np.sum(analysis.amplitude[2:K + 1])), int(np.sum(analysis.significant[2:K + 1]))
+
+
+def _ratio_phrase(before: float, after: float) -> str:
+    if after == 0.0:
+        return "none left"
+    if after <= before:
+        return f"{num(before / after)} times less"
+    return f"{num(after / before)} times more"
+
+
+def _period_error(res, period: int | None = None):
+    """(period shown, peak |r − x| over it, m) as :class:`TimeResponsePlot` draws it."""
+    f0 = res.settings.f0_hz
+    n_per = int(round(res.t.size * f0 / res.fs_hz))
+    period = n_per - 1 if period is None else period
+    one = (res.t >= period / f0) & (res.t < (period + 1) / f0)
+    return period, float(np.max(np.abs((res.r - res.x)[one]))) if one.any() else 0.0
 
 
 class HarmonicPlot:
@@ -198,6 +223,8 @@ class ExplorerFigure:
         # strip is sized for two lines at the first draw and then kept.
         self.note = self.fig.supxlabel(self._NOTE_PLACEHOLDER, fontsize=8,
                                        color=COLORS["uncompensated"])
+        self.alt_text = "The lab's four panels, not yet drawn."
+        """One sentence describing the panels as last drawn (the image's alt text), with its numbers."""
 
     def update(self, off, on, analysis_off, analysis_on, ff_grid, cost, ff_gain,
                note: str = "", zoom_half_width_s: float = 0.06):
@@ -213,6 +240,21 @@ class ExplorerFigure:
         self.ax_cost.set_ylim(-0.05 * top, 1.1 * top)
         self.time.update(off, on, zoom_half_width_s=zoom_half_width_s)
         self.note.set_text(self._wrap_note(note))
+        K = int(self.harmonics.k[-1])
+        s_off, _ = _higher_harmonics(analysis_off, K)
+        s_on, _ = _higher_harmonics(analysis_on, K)
+        _, e_off = _period_error(off)
+        _, e_on = _period_error(on)
+        text = (f"Lab panels at FF = {q(ff_gain, 'A')}: the harmonics k = 2 to {K} sum to "
+                f"{q(s_off, 'm')} at FF = 0 and {q(s_on, 'm')} now")
+        if cost.size:
+            best = int(np.argmin(cost))
+            here = int(np.argmin(np.abs(ff_grid - ff_gain)))
+            text += (f"; the cost J is lowest, {num(cost[best])}, at FF = {q(ff_grid[best], 'A')}, and "
+                     f"{num(cost[here])} at the grid point nearest the current FF")
+        text += (f"; the peak tracking error over the last period is {q(e_off, 'm')} at FF = 0 and "
+                 f"{q(e_on, 'm')} now")
+        self.alt_text = alt_text(set_alt_text(self.fig, text))
 
     @classmethod
     def _wrap_note(cls, note: str) -> str:
@@ -271,7 +313,14 @@ def fig5_harmonics(analysis_uncompensated, analysis_compensated, *, title=None,
         plot = HarmonicPlot(ax, int(K))
         plot.update(analysis_uncompensated, analysis_compensated, label_compensated)
         ax.set_title(title or "Fig. 5 — output harmonics, uncompensated (□) and compensated (○)")
-    return fig
+    K = int(K)
+    s_off, n_off = _higher_harmonics(analysis_uncompensated, K)
+    s_on, n_on = _higher_harmonics(analysis_compensated, K)
+    return set_alt_text(fig, (
+        f"Output harmonics |Ȳ(kω0)| for k = 1 to {K} on a log scale, with the fundamental at "
+        f"{q(analysis_compensated.amplitude[1], 'm')}: the harmonics k = 2 to {K} sum to "
+        f"{q(s_off, 'm')} uncompensated ({n_off} significant) and {q(s_on, 'm')} {label_compensated} "
+        f"({n_on} significant), {_ratio_phrase(s_off, s_on)}"))
 
 
 def fig6_time_response(uncompensated, compensated, *, period=None, zoom_half_width_s=0.06,
@@ -298,7 +347,14 @@ def fig6_time_response(uncompensated, compensated, *, period=None, zoom_half_wid
         plot.update(uncompensated, compensated, period, zoom_half_width_s)
         fig.suptitle(title or "Fig. 6 — time response: reference (solid), uncompensated "
                               "(dash-dot), compensated (dashed)")
-    return fig
+    shown, e_off = _period_error(uncompensated, period)
+    _, e_on = _period_error(compensated, period)
+    f0 = uncompensated.settings.f0_hz
+    n_per = int(round(uncompensated.t.size * f0 / uncompensated.fs_hz))
+    return set_alt_text(fig, (
+        f"Time response to a {q(np.max(np.abs(uncompensated.r)), 'm')}, {q(f0, 'Hz')} sine over "
+        f"{n_per} periods, with a zoom at a peak and the tracking error over period {shown + 1}: "
+        f"the peak error there is {q(e_off, 'm')} uncompensated and {q(e_on, 'm')} {label_compensated}"))
 
 
 def step_response_figure(responses):
@@ -316,7 +372,13 @@ def step_response_figure(responses):
     ax.set_ylabel("position x for a 1 m step, m")
     ax.set_title("step responses")
     ax.legend()
-    return fig
+    return set_alt_text(fig, "Step responses to a 1 m step: " + _step_phrases(responses))
+
+
+def _step_phrases(responses) -> str:
+    from .design import _step_phrase
+
+    return clauses(_step_phrase(label, t, x) for label, t, x in responses)
 
 
 def closed_loop_bode_figure(systems, f_hz=None):
@@ -343,7 +405,18 @@ def closed_loop_bode_figure(systems, f_hz=None):
     ap.set_xlabel("frequency f, Hz")
     am.legend()
     am.set_title("closed-loop frequency response")
-    return fig
+    parts = []
+    for label, sys in systems:
+        mag = 20 * np.log10(np.abs(sys(2j * np.pi * f_hz)))
+        j = int(np.argmax(mag))
+        below = np.nonzero(mag < -3.0)[0]
+        part = f"{label} reaches at most {num(mag[j])} dB, at {q(f_hz[j], 'Hz')},"
+        if below.size:
+            part += f" and falls below −3 dB at {q(f_hz[below[0]], 'Hz')}"
+        part = part.rstrip(",")
+        parts.append(part)
+    return set_alt_text(fig, (f"Closed-loop magnitude and phase from {q(f_hz.min(), 'Hz')} to "
+                              f"{q(f_hz.max(), 'Hz')}: " + clauses(parts)))
 
 
 _EXTRA_STYLES = (("#2ca02c", "--", "s"), ("#9467bd", ":", "^"), ("#8c564b", "-.", "D"),
@@ -400,7 +473,18 @@ def cost_curve_figure(tuning, *, extra=()):
     ax.set_title("HOSIDF cost against the feedforward gain", pad=4)
     # outside the axes: the legend never covers a curve, FF* or the band
     fig.legend(handles, labels, loc="outside upper center", ncols=2, handlelength=2.6, fontsize=8)
-    return fig
+    ff, cost = np.asarray(tuning.ff_grid, dtype=float), np.asarray(tuning.cost, dtype=float)
+    first = int(np.argmin(ff))
+    text = (f"HOSIDF cost J ('{tuning.method}') against the feedforward gain from {q(ff.min(), 'A')} to "
+            f"{q(ff.max(), 'A')}: J is {num(cost[first])} at FF = {q(ff[first], 'A')} and lowest, "
+            f"{num(cost.min())}, with FF* = {q(tuning.ff_opt, 'A')}")
+    if tuning.band:
+        lo, hi = tuning.band
+        text += (f", and J = 0 only at FF = {q(lo, 'A')}" if q(lo, "A") == q(hi, "A")
+                 else f", and J = 0 from {q(lo, 'A')} to {q(hi, 'A')}")
+    if extra:
+        text += f"; also drawn: {and_list(label for label, _, _ in extra)}"
+    return set_alt_text(fig, text)
 
 
 def f_test_figure(snr_samples, n_periods: int, eta: float = 0.95):
@@ -435,7 +519,10 @@ def f_test_figure(snr_samples, n_periods: int, eta: float = 0.95):
     ax.set_xlabel("|Ȳ|² / σ²  (Eq. 8 statistic, dimensionless)")
     ax.set_ylabel("probability density")
     ax.legend()
-    return fig
+    return set_alt_text(fig, (
+        f"Histogram of the Eq. 8 statistic over {snr.size} noise-only bins against the "
+        f"F(2, {2 * (n_periods - 1)}) density: {num(100 * np.mean(snr > crit))} % exceed the threshold "
+        f"{num(crit)} of η = {eta:g}, where {num(100 * (1 - eta))} % are expected"))
 
 
 def static_hosidf_figure(curves, K: int):
@@ -457,7 +544,13 @@ def static_hosidf_figure(curves, K: int):
     ax.set_yscale("log")
     ax.set_ylim(1e-4, None)
     ax.legend()
-    return fig
+    parts = []
+    for label, H in curves:
+        mag = np.abs(np.asarray(H))[1:K + 1]
+        j = int(np.argmax(mag[1:])) + 1 if mag.size > 1 else 0
+        parts.append(f"{label} has |H_1| = {num(mag[0])} and its largest higher harmonic "
+                     f"|H_{j + 1}| = {num(mag[j])}")
+    return set_alt_text(fig, f"Bar chart of |H_k| for k = 1 to {K} on a log scale: " + clauses(parts))
 
 
 def friction_figure(models, v_max_m_s: float = 0.05):
@@ -481,7 +574,12 @@ def friction_figure(models, v_max_m_s: float = 0.05):
     ax.set_xlabel("velocity v, mm/s")
     ax.set_ylabel("friction F, A (current-equivalent)")
     ax.legend()
-    return fig
+    v_low = v[v > 0].min()
+    parts = [f"{label} gives {q(float(model.force(np.array([v_low]))[0]), 'A')} just above zero and "
+             f"{q(float(model.force(np.array([v[-1]]))[0]), 'A')} at {num(1e3 * v[-1])} mm/s"
+             for label, model in models]
+    return set_alt_text(fig, (f"Friction against velocity within ±{num(1e3 * v_max_m_s)} mm/s, "
+                              f"odd in v: " + clauses(parts)))
 
 
 def tracking_comparison_figure(runs, period: int | None = None):
@@ -503,7 +601,11 @@ def tracking_comparison_figure(runs, period: int | None = None):
     ax.set_xlabel("time t, s")
     ax.set_ylabel("tracking error r − x, mm")
     ax.legend()
-    return fig
+    parts = []
+    for label, res in runs:
+        _, peak = _period_error(res, period)
+        parts.append(f"{label} peaks at {q(peak, 'm')} (RMS {q(res.metrics().rms_error_m, 'm')})")
+    return set_alt_text(fig, "Tracking error r − x over one period: " + clauses(parts))
 
 
 def stick_slip_figure(result, *, center_s: float | None = None, half_width_s: float = 0.05):
@@ -542,7 +644,17 @@ def stick_slip_figure(result, *, center_s: float | None = None, half_width_s: fl
     ai.set_ylabel("current, A")
     ai.legend(loc="upper right")
     av.set_title("stick at a velocity reversal")
-    return fig
+    n_stuck = int(np.sum(stuck[w]))
+    text = (f"Stage velocity, drive current and friction within ±{q(half_width_s, 's')} of "
+            f"t = {q(center_s, 's')}: ")
+    if n_stuck:
+        cur = result.i[w & stuck]
+        text += (f"the stage is stuck for {plural(n_stuck, 'sample')} ({q(n_stuck / result.fs_hz, 's')}) while "
+                 f"the current moves from {q(cur[0], 'A')} to {q(cur[-1], 'A')}, and friction spans "
+                 + span(result.friction_force[w], "A"))
+    else:
+        text += "the stage does not stick, and friction spans " + span(result.friction_force[w], "A")
+    return set_alt_text(fig, text)
 
 
 def save_paper_figures(out_dir, comparison) -> list[str]:

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..style import COLORS, new_figure
+from ..style import COLORS, new_figure, set_alt_text
+from ._text import clauses, num, q, span
 
 __all__ = ["stick_time_figure", "stick_ramp_figure", "fourier_partial_sums_figure",
            "harmonic_prediction_figure", "formula_error_figure", "friction_waveform_figure"]
@@ -58,7 +59,16 @@ def stick_time_figure(coulomb_a, predicted_ms, simulated_ms, *, p_only_ms=None,
     ax.set_ylabel("stick time per reversal, ms")
     ax.set_ylim(bottom=0)
     ax.legend(loc="upper left")
-    return fig
+    fc, pred = np.asarray(coulomb_a, dtype=float), np.asarray(predicted_ms, dtype=float)
+    levels, sim = np.asarray(levels, dtype=float), np.asarray(sim, dtype=float)
+    order = np.argsort(fc)
+    gap = np.abs(sim - np.interp(levels, fc[order], pred[order]))
+    text = (f"Stick time per reversal against the Coulomb level from {q(fc.min(), 'A')} to "
+            f"{q(fc.max(), 'A')}: the prediction rises {span(pred, 'ms')} and the simulator's "
+            f"{levels.size} levels lie within {num(gap.max())} ms of it")
+    if threshold_a is not None:
+        text += f", with no sticking below the threshold {q(threshold_a, 'A')}"
+    return set_alt_text(fig, text)
 
 
 def stick_ramp_figure(t_ms, simulated_a, predicted_a, *, coulomb_a, p_only_a=None):
@@ -92,7 +102,12 @@ def stick_ramp_figure(t_ms, simulated_a, predicted_a, *, coulomb_a, p_only_a=Non
     ax.set_xlabel("time since the reference's peak (the stop), ms")
     ax.set_ylabel("drive current i, A")
     ax.legend(loc="lower left")
-    return fig
+    t, sim, pred = (np.asarray(v, dtype=float) for v in (t_ms, simulated_a, predicted_a))
+    return set_alt_text(fig, (
+        f"Drive current during the {num(t.max() - t.min())} ms after the stop: the simulator's current "
+        f"goes from {q(sim[0], 'A')} to {q(sim[-1], 'A')} and the predicted ramp from {q(pred[0], 'A')} to "
+        f"{q(pred[-1], 'A')}, at most {q(np.max(np.abs(sim - pred)), 'A')} apart, towards the break-away "
+        f"level {q(-coulomb_a, 'A')}"))
 
 
 def fourier_partial_sums_figure(coefficients, orders=(1, 3, 9, 29), n_points: int = 2000):
@@ -126,7 +141,14 @@ def fourier_partial_sums_figure(coefficients, orders=(1, 3, 9, 29), n_points: in
     ax.set_xlim(0, 2 * np.pi)
     ax.set_ylim(-1.45, 1.75)
     ax.legend(loc="upper right", ncols=3, fontsize=8)
-    return fig
+    n_top = min(int(max(orders)), b.size - 1)
+    k = np.arange(1, n_top + 1)
+    top = float(np.max(np.sin(np.outer(theta, k)) @ b[k]))
+    return set_alt_text(fig, (
+        f"The relay sgn(sin θ) over one period with partial sums of its sine series up to k = "
+        f"{', '.join(str(int(n)) for n in orders)}: the sums approach the square wave, and the highest "
+        f"one still overshoots to {num(top)} near each jump ({num(100 * (top - 1))} %, the Gibbs "
+        f"overshoot)"))
 
 
 def harmonic_prediction_figure(cases, K: int = 9):
@@ -160,7 +182,16 @@ def harmonic_prediction_figure(cases, K: int = 9):
     ax.set_xlabel("harmonic number k (odd)")
     ax.set_ylabel("|Y_k|, m")
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
-    return fig
+    parts = []
+    for label, pred, sim in cases:
+        p = np.asarray(pred, dtype=float)[k]
+        s_ = np.asarray(sim, dtype=float)[k]
+        ok = p > 0
+        worst = float(np.max(np.abs(s_[ok] / p[ok] - 1))) if ok.any() else float("nan")
+        parts.append(f"{label}: |Y_3| predicted {q(p[0], 'm')}, simulated {q(s_[0], 'm')}, the two at "
+                     f"most {num(100 * worst)} % apart up to k = {int(k[-1])}")
+    return set_alt_text(fig, "Predicted and simulated odd harmonics |Y_k| on a log scale; "
+                             + clauses(parts))
 
 
 def formula_error_figure(coulomb_a, errors, *, harmonics=(3, 5, 7, 9), threshold_a=None,
@@ -204,7 +235,15 @@ def formula_error_figure(coulomb_a, errors, *, harmonics=(3, 5, 7, 9), threshold
     ax.set_xlabel("Coulomb level F_c, A (FF = 0)")
     ax.set_ylabel("error of |Y_k|, % (simulated/predicted − 1)")
     ax.legend(loc="lower left", fontsize=8, ncols=2)
-    return fig
+    last = int(np.argmax(fc))
+    parts = ", ".join(f"{num(err[last, k])} % (k = {k})" for k in harmonics)
+    text = (f"Relative error of the harmonic formula against the Coulomb level from {q(fc.min(), 'A')} "
+            f"to {q(fc.max(), 'A')}: at {q(fc[last], 'A')} it is {parts}, and its largest magnitude over "
+            f"the levels is {num(np.max(np.abs(err[:, list(harmonics)])))} %")
+    if errors_stick_model is not None:
+        e2 = 100.0 * np.asarray(errors_stick_model, dtype=float)
+        text += f" ({num(np.max(np.abs(e2[:, list(harmonics)])))} % with the stick modelled)"
+    return set_alt_text(fig, text)
 
 
 def friction_waveform_figure(t_ms, simulated_a, square_a, model_a):
@@ -234,4 +273,9 @@ def friction_waveform_figure(t_ms, simulated_a, square_a, model_a):
     ax.set_xlabel("time from the reference's peak, ms")
     ax.set_ylabel("FF·sgn(ṙ) − F, A")
     ax.legend(loc="lower right", fontsize=8)
-    return fig
+    t, sim, sq, mod = (np.asarray(v, dtype=float) for v in (t_ms, simulated_a, square_a, model_a))
+    rms = lambda d: float(np.sqrt(np.mean(d ** 2)))  # noqa: E731
+    return set_alt_text(fig, (
+        f"Net disturbance FF·sgn(ṙ) − F over {num(t.max() - t.min())} ms around a reversal: the simulator "
+        f"spans {span(sim, 'A')}; its RMS difference is {q(rms(sim - sq), 'A')} from the square wave of "
+        f"the harmonic formula and {q(rms(sim - mod), 'A')} from the waveform with the stick ramp"))

@@ -12,7 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..style import COLORS, new_figure
+from ..result_table import format_number
+from ..style import COLORS, new_figure, set_alt_text
+from ._text import clauses, num, q
 
 __all__ = ["friction_error_figure", "pole_zero_figure", "magnitude_peak_figure",
            "z_plane_figure", "spectral_radius_figure", "noise_current_figure",
@@ -31,6 +33,14 @@ _MARKERS = ["x", "+", "^", "s", "D", "v"]
 
 def _style(n: int):
     return _STYLES[n % len(_STYLES)]
+
+
+def _poles_phrase(p) -> str:
+    """Complex poles listed once per conjugate pair, rad/s or dimensionless."""
+    p = np.asarray(p, dtype=complex)
+    shown = [z for z in p if z.imag >= 0]
+    return ", ".join(format_number(complex(z.real, z.imag), 3).replace(" + 0j", "")
+                     .replace("+ ", "± ") for z in shown)
 
 
 def friction_error_figure(curves, *, title: str = "position error caused by friction"):
@@ -56,7 +66,10 @@ def friction_error_figure(curves, *, title: str = "position error caused by fric
     ax.set_ylabel("error, mm")
     ax.set_title(title)
     ax.legend(loc="best")
-    return fig
+    parts = [f"{label} peaks at {q(np.max(np.abs(np.asarray(err))), 'm')}" for label, _, err in curves]
+    t_all = np.concatenate([np.asarray(t, dtype=float) for _, t, _ in curves])
+    return set_alt_text(fig, (f"Position error caused by friction over {q(t_all.max() - t_all.min(), 's')}: "
+                              + clauses(parts)))
 
 
 def pole_zero_figure(systems):
@@ -90,7 +103,14 @@ def pole_zero_figure(systems):
     ax.set_ylim(1.2 * lo, 1.2 * hi)
     ax.set_title("s-plane: placed poles and the zero of K_D s + K_P")
     ax.legend(loc="lower right")
-    return fig
+    parts = []
+    for label, sys in systems:
+        part = f"{label} has poles at {_poles_phrase(sys.poles())} rad/s"
+        z = np.asarray(sys.zeros())
+        if z.size:
+            part += f" and a zero at {_poles_phrase(z)} rad/s"
+        parts.append(part)
+    return set_alt_text(fig, "Poles and zeros in the s-plane: " + clauses(parts))
 
 
 def magnitude_peak_figure(systems, peaks=(), f_hz=None):
@@ -129,7 +149,17 @@ def magnitude_peak_figure(systems, peaks=(), f_hz=None):
     ax.set_ylabel("|X/R|, dB")
     ax.set_title("closed-loop magnitude")
     ax.legend(loc="lower left")
-    return fig
+    if peaks:
+        parts = [f"{label} peaks at {num(peak.magnitude_db)} dB at {q(peak.f_hz, 'Hz')}" for label, peak in peaks]
+    else:
+        parts = []
+        for label, sys in systems:
+            dt = sys.dt if sys.isdtime(strict=True) else None
+            s = np.exp(2j * np.pi * f_hz * dt) if dt else 2j * np.pi * f_hz
+            mag = 20 * np.log10(np.abs(np.asarray(sys(s), dtype=complex)))
+            parts.append(f"{label} reaches at most {num(mag.max())} dB, at {q(f_hz[np.argmax(mag)], 'Hz')}")
+    return set_alt_text(fig, (f"Closed-loop magnitude |X/R| of {len(systems)} systems from {q(f_hz.min(), 'Hz')} "
+                              f"to {q(f_hz.max(), 'Hz')}: " + clauses(parts)))
 
 
 def z_plane_figure(pole_sets):
@@ -163,7 +193,13 @@ def z_plane_figure(pole_sets):
     ax.set_ylabel("imaginary part of z (dimensionless)")
     ax.set_title("z-plane poles of the sampled PD loop")
     ax.legend(loc="lower left", fontsize=8)
-    return fig
+    parts = []
+    for label, poles in pole_sets:
+        r = float(np.abs(np.asarray(poles, dtype=complex)).max())
+        parts.append(f"{label}: largest |z| = {format_number(r, 5)}, "
+                     + ("inside the unit circle (stable)" if r < 1 else "outside the unit circle (unstable)"))
+    return set_alt_text(fig, "Poles of the sampled loop in the z-plane against the unit circle; "
+                             + clauses(parts))
 
 
 def spectral_radius_figure(curves, limits=()):
@@ -191,7 +227,22 @@ def spectral_radius_figure(curves, limits=()):
     ax.set_ylabel("largest |z| (dimensionless)")
     ax.set_title("spectral radius of the sampled loop (stable below |z| = 1)")
     ax.legend(loc="upper right")
-    return fig
+    parts = []
+    for label, fs_hz, r in curves:
+        fs_hz, r = np.asarray(fs_hz, dtype=float), np.asarray(r, dtype=float)
+        order = np.argsort(fs_hz)
+        fs_hz, r = fs_hz[order], r[order]
+        unstable = np.nonzero(r >= 1.0)[0]
+        if unstable.size == 0:
+            parts.append(f"{label} stays below 1 (largest {format_number(r.max(), 4)})")
+        elif unstable[-1] == r.size - 1:
+            parts.append(f"{label} stays at or above 1 up to {q(fs_hz[-1], 'Hz')}")
+        else:
+            parts.append(f"{label} is below 1 from {q(fs_hz[unstable[-1] + 1], 'Hz')} up")
+    parts += [f"{label} is marked at {q(f, 'Hz', 4)}" for label, f in limits]
+    return set_alt_text(fig, (f"Largest pole modulus |z| of the sampled loop against the sample rate from "
+                              f"{q(min(np.min(c[1]) for c in curves), 'Hz')} to "
+                              f"{q(max(np.max(c[1]) for c in curves), 'Hz')}: " + clauses(parts)))
 
 
 def noise_current_figure(curves, *, unfiltered=(), limits=(), marks=()):
@@ -232,7 +283,15 @@ def noise_current_figure(curves, *, unfiltered=(), limits=(), marks=()):
     ax.set_ylabel("RMS noise current, A")
     ax.set_title("sensor noise through the D term")
     ax.legend(loc="lower right", fontsize=8)
-    return fig
+    parts = []
+    for label, fc, rms in curves:
+        fc, rms = np.asarray(fc, dtype=float), np.asarray(rms, dtype=float)
+        lo, hi = int(np.argmin(fc)), int(np.argmax(fc))
+        parts.append(f"{label}: {q(rms[lo], 'A')} at {q(fc[lo], 'Hz')} and {q(rms[hi], 'A')} at {q(fc[hi], 'Hz')}")
+    parts += [f"{label}: {q(level, 'A')}" for label, level in tuple(unfiltered) + tuple(limits)]
+    parts += [f"{label} cutoff {q(f, 'Hz')}" for label, f in marks]
+    return set_alt_text(fig, "RMS noise current against the derivative filter's cutoff, log–log; "
+                             + clauses(parts))
 
 
 def step_comparison_figure(responses, *, marker_every_s: float = 0.004):
@@ -268,4 +327,16 @@ def step_comparison_figure(responses, *, marker_every_s: float = 0.004):
     ax.set_ylabel("position x for a 1 m step, m")
     ax.set_title("step responses")
     ax.legend(loc="lower right")
-    return fig
+    parts = []
+    for label, t, x in responses:
+        parts.append(_step_phrase(label, t, x))
+    return set_alt_text(fig, "Step responses to a 1 m step: " + clauses(parts))
+
+
+def _step_phrase(label, t, x) -> str:
+    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
+    j = int(np.argmax(x))
+    if x[j] <= 1.0:
+        return f"{label} rises to {format_number(x[j], 4)} m by {q(t[j], 's')} without overshoot"
+    return (f"{label} peaks at {format_number(x[j], 4)} m ({num(100 * (x[j] - 1.0))} % overshoot) "
+            f"at {q(t[j], 's')}")

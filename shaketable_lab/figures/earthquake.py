@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..style import COLORS, new_figure
+from ..style import COLORS, new_figure, set_alt_text
+from ._text import clauses, num, q
 
 __all__ = ["record_and_command_figure", "baseline_figure", "spectra_figure",
            "reversal_figure", "ilc_history_figure", "ratio_map_figure"]
@@ -42,7 +43,12 @@ def record_and_command_figure(motion, command, stroke_m: float | None = None):
     ax2.set_xlabel("time (s)")
     ax2.set_ylabel("displacement (mm)")
     ax2.legend(loc="lower right", ncols=2)
-    return fig
+    text = (f"{motion.name}'s ground acceleration over {q(motion.time_s[-1] - motion.time_s[0], 's')} "
+            f"(PGA {num(motion.pga_g)} g) above the table's displacement command, scaled by "
+            f"{num(command.scale)}, which peaks at {q(np.max(np.abs(command.displacement_m)), 'm')}")
+    if stroke_m is not None:
+        text += f" within the stroke ±{q(stroke_m, 'm')}"
+    return set_alt_text(fig, text)
 
 
 def baseline_figure(t_s, raw_m, corrected_m):
@@ -63,7 +69,11 @@ def baseline_figure(t_s, raw_m, corrected_m):
     ax.set_xlabel("time (s)")
     ax.set_ylabel("displacement (mm)")
     ax.legend(loc="upper left")
-    return fig
+    raw, corr, t = np.asarray(raw_m), np.asarray(corrected_m), np.asarray(t_s)
+    return set_alt_text(fig, (
+        f"Displacement over {q(t[-1] - t[0], 's')} from the record: plain double integration drifts to "
+        f"{q(raw[-1], 'm')} at the end (largest {q(np.max(np.abs(raw)), 'm')}), while the baseline-corrected "
+        f"displacement stays within ±{q(np.max(np.abs(corr)), 'm')} and ends at {q(corr[-1], 'm')}"))
 
 
 def spectra_figure(results: dict, *, title: str | None = None):
@@ -93,7 +103,18 @@ def spectra_figure(results: dict, *, title: str | None = None):
     ax2.axvspan(0.1, 2.0, color=COLORS["block"], alpha=0.6, zorder=0, label="0.1–2 s band")
     ax2.set_xlabel("natural period T (s)")
     ax2.set_ylabel("achieved / target")
-    return fig
+    band = (p >= 0.1) & (p <= 2.0)
+    psa = np.asarray(first.target_spectrum.psa_g)
+    parts = []
+    for res in results.values():
+        ratio = np.asarray(res.spectrum_ratio)[band]
+        worst = ratio[np.argmax(np.abs(ratio - 1.0))] if ratio.size else float("nan")
+        parts.append(f"{res.controller} {num(worst)}")
+    return set_alt_text(fig, (
+        f"Pseudo-acceleration spectra (ζ = {first.target_spectrum.damping:g}) over periods from "
+        f"{q(p.min(), 's')} to {q(p.max(), 's')}: the target peaks at {num(psa.max())} g at "
+        f"T = {q(p[np.argmax(psa)], 's')}, and the achieved/target ratio furthest from 1 within "
+        f"0.1–2 s is " + ", ".join(parts)))
 
 
 def reversal_figure(results: dict, center_s: float, half_width_s: float = 0.15):
@@ -122,7 +143,12 @@ def reversal_figure(results: dict, center_s: float, half_width_s: float = 0.15):
     ax1.legend(loc="best", fontsize=8)
     ax2.set_xlabel("time (s)")
     ax2.set_ylabel("table acceleration (m/s²)")
-    return fig
+    parts = [f"{res.controller} {num(np.max(np.abs(res.acceleration_m_s2[sel] - target_acc[sel])))} m/s²"
+             for res in results.values()]
+    return set_alt_text(fig, (
+        f"Displacement and table acceleration within ±{q(half_width_s, 's')} of the reversal at "
+        f"t = {q(center_s, 's')}, where the command's acceleration reaches "
+        f"{num(np.max(np.abs(target_acc[sel])))} m/s²: the largest acceleration error is " + ", ".join(parts)))
 
 
 def ilc_history_figure(history_m, label: str = "ILC"):
@@ -141,7 +167,10 @@ def ilc_history_figure(history_m, label: str = "ILC"):
     ax.set_ylabel("RMS error r − x (µm)")
     ax.set_xticks(np.arange(h.size))
     ax.legend(loc="upper right")
-    return fig
+    return set_alt_text(fig, (
+        f"RMS displacement error of {h.size} runs of {label} on a log scale: from {q(1e-6 * h[0], 'm')} "
+        f"before any correction to {q(1e-6 * h[-1], 'm')} after run {h.size - 1}, "
+        f"{num(h[0] / h[-1]) if h[-1] > 0 else 'infinitely many'} times smaller"))
 
 
 def ratio_map_figure(pga_g, frictions_a, ratio_max, *, label: str = "max achieved/target, 0.1–2 s"):
@@ -167,4 +196,8 @@ def ratio_map_figure(pga_g, frictions_a, ratio_max, *, label: str = "max achieve
     ax.set_xlabel("PGA of the synthetic motion (g)")
     ax.set_ylabel(label)
     ax.legend(loc="upper right")
-    return fig
+    pga = np.asarray(pga_g, dtype=float)
+    lo, hi = int(np.argmin(pga)), int(np.argmax(pga))
+    parts = [f"F_c = {fc:g} A: {num(r[j, lo])} at {num(pga[lo])} g and {num(r[j, hi])} at {num(pga[hi])} g"
+             for j, fc in enumerate(frictions_a)]
+    return set_alt_text(fig, f"{label} against PGA, one line per friction level; " + clauses(parts))

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..style import COLORS, new_figure
+from ..style import COLORS, new_figure, set_alt_text
+from ._text import clauses, num, plural, q, span
 
 __all__ = ["noise_floor_figure", "flag_rate_figure", "period_states_figure",
            "residual_window_figure", "zero_band_figure"]
@@ -57,7 +58,20 @@ def noise_floor_figure(k, measured_m, *, predicted_m=None, sensitivity_only_m=No
     ax.set_ylabel("noise floor σ(k ω0), m")
     ax.set_title(title or "noise floor of the 9-period average")
     ax.legend(loc="lower right")
-    return fig
+    meas = np.asarray(measured_m, dtype=float)
+    text = (f"Noise floor σ(kω0) for k = {int(k.min())} to {int(k.max())} on a log scale: measured "
+            f"{q(meas[0], 'm')} at k = {int(k[0])} and {q(meas[-1], 'm')} at k = {int(k[-1])}")
+    extra = []
+    if predicted_m is not None:
+        pred = np.asarray(predicted_m, dtype=float)
+        extra.append(f"the exact prediction is within {num(100 * np.max(np.abs(meas / pred - 1)))} % of it")
+    if sensitivity_only_m is not None:
+        extra.append(f"the |S|-only prediction gives {q(np.asarray(sensitivity_only_m)[0], 'm')} at "
+                     f"k = {int(k[0])}")
+    if friction_m is not None:
+        fr = np.asarray(friction_m, dtype=float)
+        extra.append(f"with friction the floor is {span(fr, 'm')}")
+    return set_alt_text(fig, clauses([text] + extra))
 
 
 def flag_rate_figure(k, closed_loop_rate, eta: float, *, n_records=None, predicted_rate=None,
@@ -110,7 +124,14 @@ def flag_rate_figure(k, closed_loop_rate, eta: float, *, n_records=None, predict
     ax.set_ylim(0, 1.45 * top)
     ax.legend(loc="upper left", ncols=2, fontsize=8)
     ax.set_title(f"false alarms of Eq. 8 at η = {eta:g}")
-    return fig
+    rate = np.asarray(closed_loop_rate, dtype=float)
+    text = (f"Fraction of pure-noise bins flagged by Eq. 8 for k = {int(k.min())} to {int(k.max())}: "
+            f"closed loop {span(rate, '')} (mean {num(rate.mean())}) against 1 − η = {p:g}")
+    if n_records:
+        text += f" ± {num(2 * np.sqrt(p * eta / n_records))} for {n_records} records"
+    if open_loop_rate is not None:
+        text += f", open loop mean {num(np.mean(open_loop_rate))}"
+    return set_alt_text(fig, text)
 
 
 def period_states_figure(periods, amplitudes_m, labels, *, state=None, state_label="state"):
@@ -161,7 +182,12 @@ def period_states_figure(periods, amplitudes_m, labels, *, state=None, state_lab
     ax.set_ylabel("|Y_n(k ω0)| of one period, m")
     ax.legend(loc="center right", fontsize=8)
     ax.set_title("one spectrum per period, no noise, FF = F_c")
-    return fig
+    parts = [f"{label} {span(amp, 'm')}" for amp, label in zip(amplitudes_m, labels)]
+    text = (f"Per-period harmonic amplitudes over periods {int(periods.min())} to {int(periods.max())} "
+            f"on a log scale: " + clauses(parts))
+    if state is not None:
+        text += f"; {plural(int(np.sum(state)), 'period')} shaded as {state_label}"
+    return set_alt_text(fig, text)
 
 
 def residual_window_figure(t_s, mismatch_a, window_s, *, center_s: float, half_width_s: float = 0.012):
@@ -197,7 +223,14 @@ def residual_window_figure(t_s, mismatch_a, window_s, *, center_s: float, half_w
     ax.set_ylabel("mismatch current, A")
     ax.set_title("what the feedforward leaves of the friction at a reversal")
     ax.legend(loc="lower left", fontsize=8)
-    return fig
+    outside = w & (np.abs(t - center_s) > window_s)
+    j = int(np.argmax(np.abs(d[w])))
+    where = "inside" if abs(t[w][j] - center_s) <= window_s else "outside"
+    text = (f"Period-averaged mismatch FF·sgn − F within ±{q(half_width_s, 's')} of a reversal: it peaks at "
+            f"{q(abs(d[w][j]), 'A')}, {where} the predicted window ±τ = ±{q(window_s, 's')}")
+    if outside.any():
+        text += f", and stays within ±{q(np.max(np.abs(d[outside])), 'A')} outside it"
+    return set_alt_text(fig, text)
 
 
 def zero_band_figure(ff_a, cost, *, band, predicted_half_width_a: float, center_a: float):
@@ -241,4 +274,11 @@ def zero_band_figure(ff_a, cost, *, band, predicted_half_width_a: float, center_
     ax.set_ylabel("cost J (relative harmonic amplitude)")
     ax.set_title("the zero-cost band", pad=4)
     fig.legend(handles, labels, loc="outside upper center", ncols=3, fontsize=8)
-    return fig
+    text = (f"The cost J on {ff.size} FF values from {q(ff.min() - center_a, 'A')} to "
+            f"{q(ff.max() - center_a, 'A')} about F_c = {q(center_a, 'A')}: ")
+    if band is not None:
+        text += (f"J = 0 from {q(band[0] - center_a, 'A')} to {q(band[1] - center_a, 'A')} (width "
+                 f"{q(band[1] - band[0], 'A')})")
+    else:
+        text += f"J is never 0 (smallest {num(np.min(cost))})"
+    return set_alt_text(fig, text + f", against the predicted edges ±{q(predicted_half_width_a, 'A')}")

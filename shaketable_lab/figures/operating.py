@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..style import COLORS, new_figure
+from ..style import COLORS, new_figure, set_alt_text
+from ._text import num, q
 
 __all__ = ["stick_map_figure", "cost_map_figure", "error_map_figure", "friction_level_figure"]
 
@@ -80,6 +81,21 @@ def _amplitude_index(m, amplitude_m):
                      left=-0.5, right=m.amplitude_m.size - 0.5)
 
 
+def _grid_phrase(m) -> str:
+    f, a = np.asarray(m.f0_hz), np.asarray(m.amplitude_m)
+    return (f"{f.size} frequencies from {q(f.min(), 'Hz')} to {q(f.max(), 'Hz')} and {a.size} amplitudes "
+            f"from {q(a.min(), 'm')} to {q(a.max(), 'm')}")
+
+
+def _at_mark(m, values):
+    """The value at the framed cell (the paper's point), or None when it is not on the grid."""
+    try:
+        i, j = m.index(*_MARK)
+    except ValueError:
+        return None
+    return float(np.asarray(values)[i, j])
+
+
 def _three_panels():
     """Three stacked map axes and room for a colour bar (a fixed layout: faster than constrained)."""
     fig, axes = new_figure(3, 1, figsize=(8.2, 10.5), sharex=True, layout=None)
@@ -111,7 +127,15 @@ def stick_map_figure(m):
     ax.set_title("PD only: stick time per reversal (noise-free), ms")
     cb = fig.colorbar(mesh, ax=ax)
     cb.set_label("stick time per reversal, ms")
-    return fig
+    pos = vals[vals > 0]
+    text = f"Heat map of the PD-only stick time per reversal over {_grid_phrase(m)}: "
+    if pos.size:
+        text += f"from {num(pos.min())} ms to {num(pos.max())} ms where the stage sticks, "
+    text += f"and {int(np.sum(~(vals > 0)))} of {vals.size} cells slide without sticking"
+    here = _at_mark(m, vals)
+    if here is not None:
+        text += f"; {num(here)} ms at the framed paper's point"
+    return set_alt_text(fig, text)
 
 
 def cost_map_figure(m):
@@ -139,7 +163,14 @@ def cost_map_figure(m):
         ax.set_xlabel("")
     cb = fig.colorbar(mesh, cax=fig.add_axes([0.87, 0.25, 0.025, 0.5]))
     cb.set_label("HOSIDF cost J (Eq. 7), dimensionless")
-    return fig
+    parts = []
+    for name, vals in (("FF = 0", m.cost_off), (f"FF = {m.ff_gain:g} A", m.cost_on),
+                       ("with the acceleration FF", m.cost_acceleration)):
+        vals = np.asarray(vals, dtype=float)
+        here = _at_mark(m, vals)
+        parts.append(f"{name} largest {num(vals.max())}, J = 0 in {int(np.sum(~(vals > 0)))} cells"
+                     + (f", {num(here)} at the framed point" if here is not None else ""))
+    return set_alt_text(fig, f"Heat maps of the cost J over {_grid_phrase(m)}: " + "; ".join(parts))
 
 
 def error_map_figure(m):
@@ -165,7 +196,12 @@ def error_map_figure(m):
         ax.set_xlabel("")
     cb = fig.colorbar(mesh, cax=fig.add_axes([0.87, 0.25, 0.025, 0.5]))
     cb.set_label("RMS tracking error r − x, mm")
-    return fig
+    parts = []
+    for name, v in zip(("FF = 0", f"FF = {m.ff_gain:g} A", "with the acceleration FF"), vals):
+        here = _at_mark(m, v)
+        parts.append(f"{name} largest {q(1e-3 * v.max(), 'm')}"
+                     + (f", {q(1e-3 * here, 'm')} at the framed point" if here is not None else ""))
+    return set_alt_text(fig, f"Heat maps of the RMS tracking error over {_grid_phrase(m)}: " + "; ".join(parts))
 
 
 def friction_level_figure(curves, *, levels=()):
@@ -203,4 +239,15 @@ def friction_level_figure(curves, *, levels=()):
     ax.set_xlabel("harmonic number k (odd)")
     ax.set_ylabel("effective Coulomb level F_eff,k, A")
     ax.legend(loc="upper left", bbox_to_anchor=(1.04, 1.0), frameon=False)
-    return fig
+    parts = []
+    for label, lev in curves:
+        lev = np.asarray(lev)
+        k = np.arange(lev.size)
+        odd = np.nonzero((k % 2 == 1) & np.isfinite(lev))[0]
+        if odd.size:
+            parts.append(f"{label} {q(np.real(lev[odd[0]]), 'A')} at k = {odd[0]} and "
+                         f"{q(np.real(lev[odd[-1]]), 'A')} at k = {odd[-1]}")
+    text = "Effective Coulomb level of each odd harmonic; " + "; ".join(parts)
+    if levels:
+        text += "; reference lines " + ", ".join(f"{name} = {q(v, 'A')}" for name, v in levels)
+    return set_alt_text(fig, text)

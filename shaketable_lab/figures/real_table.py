@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..style import COLORS, new_figure
+from ..style import COLORS, new_figure, set_alt_text
+from ._text import clauses, num, plural, q, span
 
 __all__ = ["envelope_figure", "start_kick_figure", "quantisation_floor_figure",
            "derivative_jitter_figure", "clipping_figure", "lugre_signatures_figure",
@@ -67,7 +68,15 @@ def envelope_figure(env: dict, points=(), *, coulomb_a: float = 2.0):
     ax.set_ylabel("reference amplitude A, mm")
     ax.set_title("Safe envelope of the preset (no velocity limit: none published)")
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncols=2, frameon=False, fontsize=8.5)
-    return fig
+    safe = np.asarray(env["safe"], dtype=float)
+    text = (f"Safe operating envelope from {q(f.min(), 'Hz')} to {q(f.max(), 'Hz')}, log–log: the largest "
+            f"safe amplitude is {q(safe[0], 'm')} at {q(f[0], 'Hz')} and {q(safe[-1], 'm')} at {q(f[-1], 'Hz')}")
+    marks = []
+    for label, f0, amp in points:
+        limit = float(np.exp(np.interp(np.log(f0), np.log(f), np.log(safe))))
+        marks.append(f"{label} ({q(amp, 'm')} at {q(f0, 'Hz')}) is "
+                     + ("inside" if amp <= limit else "outside") + f" (limit {q(limit, 'm')})")
+    return set_alt_text(fig, clauses([text] + marks))
 
 
 def start_kick_figure(t_s, free_a, limited_a, limit_a: float):
@@ -94,7 +103,11 @@ def start_kick_figure(t_s, free_a, limited_a, limit_a: float):
     ax.set_xlabel("time since the start, ms")
     ax.set_ylabel("current i, A")
     ax.legend(loc="upper right")
-    return fig
+    free, lim = np.asarray(free_a, dtype=float), np.asarray(limited_a, dtype=float)
+    return set_alt_text(fig, (
+        f"Current over the first {q(np.ptp(np.asarray(t_s, dtype=float)), 's')} of a sine reference: the "
+        f"commanded current peaks at {q(np.max(np.abs(free)), 'A')}, the delivered one at "
+        f"{q(np.max(np.abs(lim)), 'A')} under the ±{q(limit_a, 'A')} limit"))
 
 
 def quantisation_floor_figure(k, series, *, reference=None):
@@ -129,7 +142,15 @@ def quantisation_floor_figure(k, series, *, reference=None):
     ax.set_xlabel("harmonic number k")
     ax.set_ylabel("magnitude, nm")
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
-    return fig
+    parts = []
+    for label, vals in series:
+        vals = np.asarray(vals, dtype=float)
+        parts.append(f"{label} {span(vals[vals > 0], 'm')}")
+    if reference is not None:
+        vals = np.asarray(reference[1], dtype=float)
+        parts.append(f"bars of {reference[0]} {span(vals[vals > 0], 'm')}")
+    return set_alt_text(fig, (f"Harmonic magnitudes for k = {int(k.min())} to {int(k.max())} on a log "
+                              f"scale: " + clauses(parts)))
 
 
 def derivative_jitter_figure(t_s, traces):
@@ -154,7 +175,10 @@ def derivative_jitter_figure(t_s, traces):
     ax.set_xlabel("time, ms")
     ax.set_ylabel("current from the counts, A")
     ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncols=len(traces), frameon=False)
-    return fig
+    parts = [f"{label} RMS {q(np.sqrt(np.mean(np.asarray(cur, dtype=float) ** 2)), 'A')}"
+             for label, cur in traces]
+    return set_alt_text(fig, (f"Current the encoder's counts make through the D term over "
+                              f"{q(np.ptp(np.asarray(t_s, dtype=float)), 's')}: " + clauses(parts)))
 
 
 def clipping_figure(study: dict):
@@ -185,7 +209,14 @@ def clipping_figure(study: dict):
     ax2.set_xlabel("period number")
     ax2.set_ylabel("samples clipped, %")
     ax2.set_title("(b) clipping per period at FF = F_c")
-    return fig
+    ffa = np.asarray(ff, dtype=float)
+    parts = []
+    for key, label in cases:
+        cost = np.asarray(study[key]["paper"], dtype=float)
+        parts.append(f"{label}: lowest J {num(cost.min())} at FF = {q(ffa[np.argmin(cost)], 'A')}")
+    return set_alt_text(fig, (
+        f"The cost J against FF at {q(study['f0_hz'], 'Hz')} and {q(study['amplitude_m'], 'm')}; "
+        + clauses(parts) + f"; at FF = F_c the limit clips {span(per, '%')} of each period's samples"))
 
 
 def lugre_signatures_figure(pre, loops, breakaway, stick, *, breakaway_estimate_a=None):
@@ -255,7 +286,15 @@ def lugre_signatures_figure(pre, loops, breakaway, stick, *, breakaway_estimate_
     h1, l1 = a4.get_legend_handles_labels()
     h2, l2 = tw.get_legend_handles_labels()
     a4.legend(h1 + h2, l1 + l2, loc="upper left")
-    return fig
+    rate, force = np.asarray(breakaway.force_rate_a_per_s), np.asarray(breakaway.breakaway_force_a)
+    return set_alt_text(fig, (
+        f"Four LuGre signatures: (a) presliding displacement up to {q(1e-6 * np.max(np.abs(x_um)), 'm')} "
+        f"with friction up to {q(np.max(np.abs(pre.friction_a)), 'A')}; (b) frictional-lag loops at "
+        + ", ".join(q(lp.frequency_hz, "Hz") for lp in loops)
+        + f"; (c) the breakaway force goes from {q(force[np.argmin(rate)], 'A')} to "
+        f"{q(force[np.argmax(rate)], 'A')} as the force rate rises from {q(rate.min(), 'A')}/s to "
+        f"{q(rate.max(), 'A')}/s (F_s = {q(f.static_a, 'A')}, F_c = {q(f.coulomb_a, 'A')}); (d) stick–slip "
+        f"with the velocity peaking at {q(np.max(np.abs(stick.velocity_m_s)), 'm')}/s"))
 
 
 def lugre_residual_figure(rows):
@@ -303,7 +342,14 @@ def lugre_residual_figure(rows):
     ax2.set_ylabel("tuned FF*, A")
     ax2.set_title("(b) the tuned gain")
     ax2.legend(loc="upper right")
-    return fig
+    parts = []
+    for f0 in freqs:
+        sel = [r for r in rows if r["f0 (Hz)"] == f0]
+        parts.append(f"at {q(f0, 'Hz')} the distortion left is "
+                     f"{span([r['distortion left at FF* (%)'] for r in sel], '%')} and FF* "
+                     f"{span([r['FF* (A)'] for r in sel], 'A')}")
+    return set_alt_text(fig, (f"What a Coulomb FF leaves on a LuGre table for amplitudes from "
+                              f"{q(1e-3 * A_all.min(), 'm')} to {q(1e-3 * A_all.max(), 'm')}: " + clauses(parts)))
 
 
 def residual_spectra_figure(k, spectra: dict):
@@ -331,7 +377,13 @@ def residual_spectra_figure(k, spectra: dict):
     ax.set_xlabel("harmonic number k")
     ax.set_ylabel("|Y_k| / |Y_1| at FF*, dimensionless")
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False, fontsize=8)
-    return fig
+    parts = []
+    for label, vals in spectra.items():
+        vals = np.asarray(vals, dtype=float)
+        j = int(np.argmax(vals))
+        parts.append(f"{label} largest {num(vals[j])} at k = {int(k[j])}")
+    return set_alt_text(fig, (f"Relative harmonics |Y_k|/|Y_1| left at FF* for k = {int(k.min())} to "
+                              f"{int(k.max())}, log scale: " + clauses(parts)))
 
 
 def mystery_record_figure(record, *, seconds: float = 2.0):
@@ -358,4 +410,8 @@ def mystery_record_figure(record, *, seconds: float = 2.0):
     ax2.plot(t[:n], record.column("i")[:n], color=COLORS["uncompensated"], lw=0.8)
     ax2.set_xlabel("time, s")
     ax2.set_ylabel("current i, A")
-    return fig
+    r, y, i = (np.asarray(record.column(c)[:n], dtype=float) for c in ("r", "y", "i"))
+    return set_alt_text(fig, (
+        f"The first {q(t[n - 1] - t[0], 's')} of a mystery-table record: the reference peaks at "
+        f"{q(np.max(np.abs(r)), 'm')}, the measured position at {q(np.max(np.abs(y)), 'm')} (largest "
+        f"difference {q(np.max(np.abs(r - y)), 'm')}), and the current spans {span(i, 'A')}"))

@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..style import COLORS, new_figure
+from ..style import COLORS, new_figure, set_alt_text
+from ._text import clauses, num, q
 
 __all__ = ["ff_opt_noise_figure", "sign_agreement_figure"]
 
@@ -80,7 +81,13 @@ def ff_opt_noise_figure(sweeps, *, paper_ff: float = 21.0, paper_noise_m=None,
     ax.set_ylabel("tuned optimum FF*, A")
     ax.set_ylim(0, 1.08 * top)
     fig.legend(loc="outside lower center", ncols=2, fontsize=8)
-    return fig
+    parts = []
+    for sweep in sweeps:
+        a, med = np.asarray(sweep.noise_m), np.asarray(sweep.median)
+        parts.append(f"with the sign from the {sweep.ff_sign} the median FF* is {q(med[0], 'A')} at "
+                     f"±{q(a[0], 'm')} and {q(med[-1], 'A')} at ±{q(a[-1], 'm')}")
+    return set_alt_text(fig, ("The tuned FF* against the sensor noise amplitude, one marker per seed; "
+                              + clauses(parts) + f"; the paper's FF* is {q(paper_ff, 'A')}"))
 
 
 def sign_agreement_figure(agreements, *, curve_points: int = 200):
@@ -118,4 +125,12 @@ def sign_agreement_figure(agreements, *, curve_points: int = 200):
     ax.set_ylabel("P(sgn Δy = sgn Δx), dimensionless")
     ax.set_ylim(0.45, 1.02)
     ax.legend(loc="lower right", fontsize=8)
-    return fig
+    parts = []
+    for ag in agreements:
+        pred = sign_agreement_probability(np.asarray(ag.step_m), ag.noise_m)
+        sim = np.asarray(ag.simulated)
+        ok = np.isfinite(sim)
+        parts.append(f"±{q(ag.noise_m, 'm')}: simulated within {num(np.max(np.abs(sim[ok] - pred[ok])))} of "
+                     f"the formula")
+    return set_alt_text(fig, (f"Probability that the measured step has the true step's sign against the step "
+                              f"up to {q(s_max, 'm')}, simulated and by formula; " + clauses(parts)))
