@@ -10,6 +10,9 @@ Three timings, interleaved so a busy machine slows them alike, medians over the 
   the cost of just getting the numbers into memory the ordinary way;
 * the whole command in a fresh interpreter (``python -m shaketable_lab analyze``), start-up
   included, against ``python -c "import shaketable_lab.cli"`` (the start-up alone).
+
+and the peak resident memory of the whole command on a record ten times longer (600 s, about
+240 MB of CSV) as a multiple of the file's size (goal: about 3x, issue 12).
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 GOAL_S = 0.5  # "well under a second" beyond start-up
+GOAL_MEMORY = 3.0  # peak resident memory / file size
 
 
 def write_record(path: Path, seconds: float = 60.0, fs_hz: float = 10_000.0) -> int:
@@ -80,6 +84,23 @@ def bench(repeats: int = 7) -> dict:
     return out
 
 
+def memory(seconds: float = 600.0) -> dict:
+    """Peak resident memory of ``analyze`` (a fresh process) on a long record, MB and per file MB."""
+    import resource
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "longer.csv"
+        write_record(path, seconds=seconds)
+        size_mb = path.stat().st_size / 1e6
+        before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+        subprocess.run([sys.executable, "-m", "shaketable_lab", "analyze", str(path), "--f0", "1",
+                        "--json"], check=True, stdout=subprocess.DEVNULL)
+        peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024 / 1e6
+    if peak_mb <= before * 1024 / 1e6:
+        raise RuntimeError("an earlier child process had a larger peak; run memory() first")
+    return {"size_mb": size_mb, "peak_mb": peak_mb, "ratio": peak_mb / size_mb}
+
+
 def table(r: dict) -> str:
     """The result as a Markdown table."""
     return "\n".join([
@@ -95,8 +116,16 @@ def table(r: dict) -> str:
         "",
         f"Goal: ≤ {GOAL_S:g} s beyond start-up "
         f"({'met' if r['analyze'] <= GOAL_S else 'NOT met'}).",
-    ])
+    ] + ([] if "memory" not in r else [
+        "",
+        f"Peak memory of the whole command on a {r['memory']['size_mb']:.0f} MB record: "
+        f"{r['memory']['peak_mb']:.0f} MB, {r['memory']['ratio']:.2f}× the file (goal ≈ "
+        f"{GOAL_MEMORY:g}×: {'met' if r['memory']['ratio'] <= GOAL_MEMORY else 'NOT met'}).",
+    ]))
 
 
 if __name__ == "__main__":
-    print(table(bench()))
+    peak = memory()  # first: the children's peak is a maximum over all of them
+    result = bench()
+    result["memory"] = peak
+    print(table(result))

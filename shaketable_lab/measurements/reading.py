@@ -63,7 +63,7 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
     """
     path = str(path)
     if not os.path.isfile(path):
-        raise ValueError(f"{path}: no such file")
+        raise ValueError(f"{path}: {_not_a_file(path)}; give a measured record (a text or .mat file)")
     if time_unit is not None and time_unit not in TIME_UNITS:
         raise ValueError(f"time_unit must be one of s, ms, us, got {time_unit!r}")
     if fs_hz is not None:
@@ -94,7 +94,8 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
         return Measurement(t, {n: data[:, j].copy() for j, n in enumerate(names)}, fs_hz, path,
                            fmt, None, "s", 0.0, 0, 0, units, tuple(notes))
     t_col, t_raw = t_raw
-    t = t_raw * TIME_UNITS[t_unit]
+    t = t_raw if TIME_UNITS[t_unit] == 1.0 else t_raw * TIME_UNITS[t_unit]
+    del t_raw
     t, data, jitter, filled, removed, more = regularize(
         t, data, path=path, line_of=line_of, fill_gaps=fill_gaps, dedupe=dedupe,
         jitter_limit=jitter_limit)
@@ -104,6 +105,22 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
                          "given; drop --fs or check the time unit (--time-unit)")
     return Measurement(t, {n: data[:, j] for j, n in enumerate(names)}, float(fs), path, fmt,
                        t_col, t_unit, jitter, filled, removed, units, tuple(notes + more))
+
+
+def _not_a_file(path: str) -> str:
+    """What a path that is not a regular file is, in words (for the message)."""
+    import stat
+
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        return "no such file"
+    except OSError as exc:
+        return f"cannot be opened ({exc.strerror})"
+    kinds = ((stat.S_ISDIR, "a folder, not a file"), (stat.S_ISCHR, "a character device, not a file"),
+             (stat.S_ISBLK, "a block device, not a file"), (stat.S_ISFIFO, "a named pipe (FIFO), not a file"),
+             (stat.S_ISSOCK, "a socket, not a file"))
+    return next((what for test, what in kinds if test(mode)), "not a regular file")
 
 
 def _time_unit_of(name: str):
@@ -367,7 +384,7 @@ def _read_pyarrow(path, offset, sep, n_columns, j_time, dropped):
     Reads block by block, copying each block's numbers into columns allocated once from an
     estimate of the row count (grown if the estimate was short), so the file's text is never
     held whole and the peak stays near the size of the numbers.  Anything it does not read
-    cleanly (ragged rows, stray spaces, text, empty or non-finite values) returns None: the
+    cleanly (ragged rows, text, empty or non-finite values) returns None: the
     pandas C engine then reads the file, and its messages name the line and column.
 
     Returns

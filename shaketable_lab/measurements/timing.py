@@ -50,11 +50,13 @@ def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
     if not np.all(np.isfinite(rel)):
         i = int(np.argmax(~np.isfinite(rel)))
         raise ValueError(f"{path}: line {line_of(i)}: the time stamp is not a number")
+    # Long records: work in place where possible, so the peak stays a few columns' worth.
     dt = np.diff(rel)
     positive = dt[dt > 0]
     if positive.size == 0:
         raise ValueError(f"{path}: time stamps must increase; they never do")
-    step = float(np.median(positive))
+    step = float(np.median(positive, overwrite_input=True))
+    del positive
     back = np.nonzero(dt < -0.01 * step)[0]
     if back.size:
         i = int(back[0]) + 1
@@ -75,13 +77,19 @@ def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
         notes.append(f"{removed} duplicated rows removed")
     else:
         orig_index = None
+    del dt, dup
     n = np.rint(rel / step)
     offset = 0.0
     for _ in range(2):  # least-squares grid: rel = offset + n * step
         step, offset = _line_fit(n, rel)
-        n = np.rint((rel - offset) / step)
+        np.subtract(rel, offset, out=n)
+        n /= step
+        np.rint(n, out=n)
+    dev = n * step
+    np.subtract(rel - offset, dev, out=dev)
+    np.abs(dev, out=dev)
+    dev /= step
     n = n.astype(np.int64)
-    dev = np.abs(rel - offset - n * step) / step
     jitter = float(dev.max())
     steps = np.diff(n)
 
@@ -122,5 +130,5 @@ def _line_fit(x, y):
     """Slope and intercept of the least-squares line through (x, y), from centred sums."""
     xm, ym = float(x.mean()), float(y.mean())
     dx = x - xm
-    slope = float(np.dot(dx, y - ym) / np.dot(dx, dx))
+    slope = float((np.dot(dx, y) - ym * dx.sum()) / np.dot(dx, dx))
     return slope, ym - slope * xm

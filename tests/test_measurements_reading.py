@@ -1,0 +1,134 @@
+"""The text reader's two engines: pyarrow's streaming reader and the pandas C engine.
+
+Plain separated files go through pyarrow block by block; everything else (decimal commas,
+whitespace, stray spaces, text, missing values) through the C engine, whose messages name
+the line.  These tests check that both give the numbers ``numpy.loadtxt`` gives, that the
+fast path's row-count estimate can be short without losing rows, and that a path that is not
+a file is named for what it is.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+
+from shaketable_lab.measurements import read_measurement
+from shaketable_lab.measurements import reading
+
+
+def _write(path, text, encoding="utf-8"):
+    path.write_bytes(text.encode(encoding))
+    return path
+
+
+def _columns(m, names):
+    return np.column_stack([m.column(n) for n in names])
+
+
+@pytest.fixture
+def spy(monkeypatch):
+    """Record whether the pyarrow path returned numbers (True) or handed over (False)."""
+    used = []
+    original = reading._read_pyarrow
+
+    def wrapped(*args):
+        out = original(*args)
+        used.append(out is not None)
+        return out
+
+    monkeypatch.setattr(reading, "_read_pyarrow", wrapped)
+    return used
+
+
+def _record(n=2000, fs=1000.0, seed=3):
+    t = np.arange(n) / fs
+    g = np.random.default_rng(seed)
+    return t, np.column_stack([np.sin(2 * np.pi * t), g.normal(size=n), g.uniform(-1, 1, n)])
+
+
+@pytest.mark.parametrize("sep", [",", ";", "\t"])
+def test_plain_file_goes_through_pyarrow_and_matches_loadtxt(tmp_path, spy, sep):
+    t, x = _record()
+    path = tmp_path / "run.csv"
+    np.savetxt(path, np.column_stack([t, x]), delimiter=sep, fmt="%.12g",
+               header=sep.join(["t", "r", "y", "i"]), comments="")
+    m = read_measurement(path)
+    expect = np.loadtxt(path, delimiter=sep, skiprows=1)
+    assert spy == [True]
+    np.testing.assert_array_equal(_columns(m, ["r", "y", "i"]), expect[:, 1:])
+    np.testing.assert_allclose(m.t_s, expect[:, 0], rtol=0, atol=1e-12)
+    assert m.fs_hz == pytest.approx(1000.0, rel=1e-9)
+
+
+def test_short_row_estimate_grows_without_losing_rows(tmp_path, spy):
+    # The first 64 KiB hold long lines, the rest short ones: the estimate from the first
+    # lines undercounts the rows by about 3x, so the columns must grow while reading.
+    n_long, n_short = 3000, 60000
+    t = np.arange(n_long + n_short) / 1000.0
+    y = np.where(np.arange(t.size) < n_long, 0.123456789012345, 1.0)
+    path = tmp_path / "uneven.csv"
+    with open(path, "w") as fh:
+        fh.write("t,y\n")
+        for k in range(t.size):
+            fh.write(f"{t[k]:.17g},{y[k]:.17g}\n" if k < n_long else f"{t[k]:.6f},1\n")
+    reading_size = os.path.getsize(path)
+    assert reading_size > reading._HEAD_BYTES
+    m = read_measurement(path)
+    assert spy == [True]
+    assert m.column("y").size == t.size
+    np.testing.assert_array_equal(m.column("y"), y)
+
+
+def test_dropped_column_is_not_parsed(tmp_path, spy):
+    path = _write(tmp_path / "status.csv",
+                  "t,y,state\n" + "".join(f"{k / 100},{k},{'ok' if k % 2 else 'run'}\n"
+                                          for k in range(50)))
+    m = read_measurement(path, drop=["state"])
+    assert spy == [True]
+    np.testing.assert_array_equal(m.column("y"), np.arange(50.0))
+
+
+@pytest.mark.parametrize("body, why", [
+    ("0,1\n0.001,x\n0.002,3\n", "text in a number column"),
+    ("0,1\n0.001,\n0.002,3\n", "an empty value"),
+    ("0,1\n0.001,2,5\n0.002,3\n", "a ragged row"),
+])
+def test_defects_hand_over_to_the_c_engine(tmp_path, spy, body, why):
+    path = _write(tmp_path / "d.csv", "t,y\n" + body)
+    try:
+        read_measurement(path)
+    except ValueError as exc:
+        assert "line 3" in str(exc), (why, str(exc))
+    assert spy == [False], why
+
+
+def test_stray_spaces_are_read_as_numbers(tmp_path):
+    path = _write(tmp_path / "s.csv", "t, y\n0, 1\n0.001, 2\n0.002, 3\n")
+    m = read_measurement(path)
+    np.testing.assert_array_equal(m.column("y"), [1.0, 2.0, 3.0])
+
+
+def test_latin1_file_is_read_with_a_note(tmp_path):
+    path = _write(tmp_path / "l.csv", "t,Weg µm\n0,1\n0.001,2\n0.002,3\n", encoding="latin-1")
+    m = read_measurement(path)
+    np.testing.assert_array_equal(m.column("Weg µm"), [1.0, 2.0, 3.0])
+    assert any("Latin-1" in note for note in m.notes)
+
+
+def test_line_numbers_count_blank_lines_inside_the_data(tmp_path):
+    path = _write(tmp_path / "b.csv", "t,y\n0,1\n\n0.001,2\n0.002,x\n")
+    with pytest.raises(ValueError, match=r"line 5, column 'y'"):
+        read_measurement(path)
+
+
+def test_a_path_that_is_not_a_file_is_named(tmp_path):
+    with pytest.raises(ValueError, match="a folder, not a file"):
+        read_measurement(tmp_path)
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    with pytest.raises(ValueError, match=r"a named pipe \(FIFO\), not a file"):
+        read_measurement(fifo)
+    with pytest.raises(ValueError, match="no such file"):
+        read_measurement(tmp_path / "missing.csv")
