@@ -266,7 +266,8 @@ def test_other_alts_state_their_numbers(runs, all_figures):
     crit = stats.f.ppf(0.95, 2, 2 * (cal.n_periods - 1))
     assert_states(alt_text(all_figures["ftest"]), 100 * np.mean(snr > crit), "%")
     friction = alt_text(all_figures["friction"])
-    assert_states(friction, Coulomb().coulomb_a, "A") and assert_states(friction, Stribeck().static_a, "A")
+    assert_states(friction, Coulomb().coulomb_a, "A")
+    assert_states(friction, Stribeck().static_a, "A")
     cost = alt_text(all_figures["cost"])
     tuning = tune_feedforward(ff_max=4.0, coarse_points=9, refine_levels=1, periods=4, noise_m=1e-5)
     assert_states(cost, tuning.ff_opt, "A")
@@ -280,7 +281,8 @@ def test_explorer_alt_follows_each_update(runs):
     fig.update(off, on, a_off, a_on, grid, cost, 2.0)
     first = fig.alt_text
     assert_one_sentence(first)
-    assert_states(first, 2.0, "A") and assert_states(first, float(np.sum(a_on.amplitude[2:11])), "m")
+    assert_states(first, 2.0, "A")
+    assert_states(first, float(np.sum(a_on.amplitude[2:11])), "m")
     fig.update(off, off, a_off, a_off, grid, cost, 0.0)
     assert fig.alt_text != first
     assert_states(fig.alt_text, float(np.sum(a_off.amplitude[2:11])), "m")

@@ -56,3 +56,21 @@ def test_distinct_curves_have_distinct_styles(figures):
         lines = [ln for ln in figures[name].axes[0].get_lines() if ln.get_label()[:1] != "_"]
         styles = {(ln.get_color(), str(ln.get_linestyle()), ln.get_marker()) for ln in lines}
         assert len(styles) == len(lines), name
+
+
+def test_alt_texts_are_sentences_that_state_the_numbers_drawn(figures):
+    from test_figures import assert_one_sentence, assert_states
+
+    from shaketable_lab.style import alt_text
+
+    for name, fig in figures.items():
+        assert_one_sentence(alt_text(fig))
+    assert_states(alt_text(figures["stick_time"]), theory.stick_threshold_a(), "A")
+    assert_states(alt_text(figures["stick_time"]), 1e3 * theory.stick_time_s(coulomb_a=3.0), "ms")
+    b = theory.sign_fourier_coefficients(9)
+    theta = np.linspace(0.0, 2.0 * np.pi, 2000)
+    top = max(sum(b[k] * np.sin(k * th) for k in range(1, 10)) for th in theta)
+    assert_states(alt_text(figures["partial_sums"]), top)  # the Gibbs overshoot of the k ≤ 9 sum
+    predicted = theory.predicted_harmonics(harmonics=9)[3]
+    assert_states(alt_text(figures["prediction"]), predicted, "m")
+    assert_states(alt_text(figures["error"]), -0.1, "%")

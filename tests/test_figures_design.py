@@ -81,3 +81,24 @@ def test_legend_does_not_cover_the_data(name):
         xy = ax.transData.transform(np.column_stack(line.get_data()).astype(float))
         inside = (xy[:, 0] > box.x0) & (xy[:, 0] < box.x1) & (xy[:, 1] > box.y0) & (xy[:, 1] < box.y1)
         assert not inside.any(), f"{name}: legend covers {line.get_label()}"
+
+
+def test_alt_texts_are_sentences_that_state_the_numbers_drawn():
+    from test_figures import assert_one_sentence, assert_states
+
+    from shaketable_lab.style import alt_text
+
+    figs = _figures()
+    for name, fig in figs.items():
+        assert_one_sentence(alt_text(fig))
+    assert_states(alt_text(figs["friction_error"]), 5e-4, "m")
+    peak = closed_loop_peak()
+    assert_states(alt_text(figs["magnitude"]), peak.magnitude_db, "dB")
+    assert_states(alt_text(figs["magnitude"]), peak.f_hz, "Hz")
+    for f in (1000.0, 110.0):
+        assert_states(alt_text(figs["z_plane"]), float(np.abs(sampled_loop_poles(PAPER_GAINS, f)).max()),
+                      rtol=1e-4)
+    assert "outside the unit circle" in alt_text(figs["z_plane"])
+    poles = closed_loop_transfer_function().poles()
+    assert_states(alt_text(figs["pole_zero"]), float(poles.real[0]))
+    assert_states(alt_text(figs["noise"]), 6.1, "A")

@@ -65,3 +65,22 @@ def test_stick_boundary_is_drawn_only_inside_the_grid(small_map):
 def test_cost_map_marks_the_tuning_point(small_map):
     fig = operating.cost_map_figure(small_map)
     assert all(len(ax.patches) == 1 for ax in fig.axes[:3])
+
+
+def test_alt_texts_are_sentences_that_state_the_map(small_map):
+    from test_figures import assert_one_sentence, assert_states
+
+    from shaketable_lab.style import alt_text
+
+    figs = _figures(small_map)
+    for name, fig in figs.items():
+        assert_one_sentence(alt_text(fig))
+    m = small_map
+    stick = 1e3 * m.stick_time_off_s
+    text = alt_text(figs["stick"])
+    assert_states(text, 1e-3 * float(stick[stick > 0].max()), "s")
+    assert f"{int(np.sum(~(stick > 0)))} of {stick.size} cells slide" in text
+    assert_states(alt_text(figs["cost"]), float(np.max(m.cost_off)))
+    i, j = m.index(1.0, 0.1)
+    assert_states(alt_text(figs["error"]), float(m.rms_error_on_m[i, j]), "m")
+    assert_states(alt_text(figs["levels"]), 3.0, "A")

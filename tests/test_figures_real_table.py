@@ -77,3 +77,21 @@ def test_envelope_draws_every_limit_and_the_safe_region():
         assert word in labels
     assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
     assert len(ax.collections) == 1  # the shaded safe region
+
+
+def test_alt_texts_are_sentences_that_state_the_numbers_drawn(figures):
+    from test_figures import assert_one_sentence, assert_states
+
+    from shaketable_lab.style import alt_text
+
+    for name, fig in figures.items():
+        assert_one_sentence(alt_text(fig))
+    env = ch13.envelope(np.geomspace(0.1, 20.0, 50))
+    assert_states(alt_text(figures["envelope"]), float(env["safe"][-1]), "m")
+    assert "a point (50 mm at 1 Hz) is inside" in alt_text(figures["envelope"])
+    assert_states(alt_text(figures["kick"]), 20.0, "A")
+    assert_states(alt_text(figures["kick"]), 15.0, "A")
+    assert_states(alt_text(figures["clipping"]), 90.0, "%")
+    t = np.arange(50) / 10_000.0
+    assert_states(alt_text(figures["jitter"]), float(np.sqrt(np.mean(np.sin(t) ** 2))), "A")
+    assert_states(alt_text(figures["spectra"]), 1e-5)

@@ -55,3 +55,20 @@ def test_sign_agreement_figure(noise):
     fig = sign_agreement_figure(ags)
     _check(fig)
     assert len(fig.axes[0].get_lines()) == 4
+
+
+def test_alt_texts_are_sentences_that_state_the_numbers_drawn():
+    from test_figures import assert_one_sentence, assert_states
+
+    from shaketable_lab.style import alt_text
+
+    measured = _sweep("measured", [[2, 2], [8, 8.5], [23, 24]])
+    text = alt_text(ff_opt_noise_figure([measured]))
+    assert_one_sentence(text)
+    assert_states(text, float(np.median([23, 24])), "A")  # the median at the largest noise
+    assert_states(text, 8e-5, "m")
+    assert_states(text, 21.0, "A")
+    ags = [measured_sign_agreement(simulate(ff_gain=2.0, noise_m=2e-5, seed=3, ff_sign="measured", periods=3))]
+    text = alt_text(sign_agreement_figure(ags))
+    assert_one_sentence(text)
+    assert_states(text, 2e-5, "m")
