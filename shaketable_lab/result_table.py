@@ -38,7 +38,7 @@ def format_number(value, digits: int = 4) -> str:
     ``1576``, ``5.77e-06`` becomes ``5.77 × 10⁻⁶``; integers stay whole,
     ``True``/``False`` become ``yes``/``no``, ``None`` and NaN an em dash,
     complex numbers ``a ± bj``; sequences and arrays become comma-separated
-    lists of formatted numbers.
+    lists of formatted numbers (an empty one ``none``).
 
     Parameters
     ----------
@@ -60,6 +60,8 @@ def format_number(value, digits: int = 4) -> str:
         return "yes" if value else "no"
     if isinstance(value, (np.ndarray, list, tuple)):
         arr = np.asarray(value, dtype=object).ravel() if isinstance(value, np.ndarray) else value
+        if len(arr) == 0:
+            return "none"
         return ", ".join(format_number(v, digits) for v in arr)
     if isinstance(value, numbers.Integral):
         return str(int(value))
