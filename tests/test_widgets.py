@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from shaketable_lab.widgets import (FRAME_BUDGET, STATIC_GRIDS, LabExplorer, LabModel, LabSettings,
-                                    allowed_f0, render_static_frames, static_fallback_html)
+                                    allowed_f0, frame_alt_texts, render_static_frames, static_fallback_html)
 
 
 @pytest.fixture(scope="module")
@@ -61,7 +61,7 @@ def test_noise_shows_rms_current_and_filter_helps(lab):
     lab.filter.value = 200.0
     filtered = lab.last_view.compensated.metrics().rms_current_a
     assert filtered < 0.3 * raw and "RMS current" in lab.metrics.value
-    lab.filter.value = None
+    lab.filter.value = 0.0
     lab.noise.value = 0.01
 
 
@@ -70,7 +70,7 @@ def test_tune_button_moves_the_ff_slider(lab):
     lab.tune_button.click()
     assert lab.ff.value == pytest.approx(2.0, abs=0.05)
     assert lab.progress.max > 1 and lab.progress.value == lab.progress.max
-    assert "FF*" in lab.busy.value
+    assert "FF*" in lab.tune_status.value
 
 
 def test_f0_offers_only_whole_samples_per_period(lab):
@@ -81,6 +81,7 @@ def test_f0_offers_only_whole_samples_per_period(lab):
 
 def test_sliders_carry_their_units():
     lab = LabExplorer(debounce_s=0)
+    assert lab.amplitude.value == 10.0 and lab.noise.value == 0.01  # no 10.000000000000002 for the reader
     lab.amplitude.value = 1.0  # cm
     assert lab.last_view.uncompensated.settings.amplitude_m == pytest.approx(0.01)
     lab.noise.value = 0.05  # mm
@@ -125,6 +126,7 @@ def test_render_static_frames(tmp_path):
     assert summary["ff-study"]["frames"] == n == len(files)
     manifest = json.loads((tmp_path / "ff-study" / "manifest.json").read_text())
     assert sorted(manifest["frames"]) == files
+    assert len(manifest["alt"]) == n and list(manifest["alt"]) == list(frame_alt_texts("ff-study"))
     sizes = {p.stat().st_size for p in (tmp_path / "ff-study").glob("*.png")}
     assert len(sizes) > 1  # the frames differ
 
@@ -173,3 +175,178 @@ def test_model_cache_is_bounded():
     assert len(m._baselines) == LabModel._CACHE_SIZE
     m.set(coulomb_a=2.0)
     assert m.baseline() is not first  # the oldest setting was evicted and recomputed
+
+
+# -- issue 13: the lab's bugs --------------------------------------------------------------
+
+def _run_in_loop(coro):
+    import asyncio
+
+    return asyncio.run(coro)
+
+
+def test_tune_message_survives_the_delayed_redraw():
+    """The delayed (debounced) redraw after *Tune FF* moved the slider must not erase the result."""
+    import asyncio
+
+    async def scenario():
+        lab = LabExplorer(debounce_s=0.05)
+        lab.tune_button.click()
+        await asyncio.sleep(0.4)  # far past the debounce delay
+        return lab
+
+    lab = _run_in_loop(scenario())
+    assert "FF* =" in lab.tune_status.value and "runs" in lab.tune_status.value
+    assert lab.last_view.ff_gain == pytest.approx(lab.tune_result.ff_opt, abs=0.05)
+
+
+def test_derivative_filter_dropdown_shows_a_label_for_off():
+    lab = LabExplorer(debounce_s=0)
+    assert lab.filter.label == "off (paper)" and lab.filter.index == 0
+    assert lab.model.settings.derivative_cutoff_hz is None
+    lab.filter.value = 200.0
+    assert lab.model.settings.derivative_cutoff_hz == 200.0 and lab.filter.label == "200 Hz"
+
+
+def test_j_zero_at_the_optimum_is_information_not_a_warning():
+    lab = LabExplorer(LabSettings(periods=3, eta=0.999), debounce_s=0)
+    lab.ff.value = 2.0
+    notes = lab.last_view.messages
+    assert notes and all(n.level == "info" for n in notes), notes
+    assert "J = 0" in lab.notes.value and "⚠" not in lab.notes.value
+    lab.ff.value = 6.0  # over-compensation is a warning
+    assert any(n.level == "warning" for n in lab.last_view.messages) and "⚠" in lab.notes.value
+
+
+@pytest.mark.parametrize("control, typed, used, words", [
+    ("_ff", -5.0, 0.0, "outside"), ("_coulomb", -1.0, 0.0, "outside"), ("_noise", 5.0, 0.2, "outside"),
+    ("_periods", 2.5, 3, "outside"), ("_periods", 7.5, 8, "whole number"), ("_amplitude", 3.2, 3.0, "multiple"),
+])
+def test_typed_values_out_of_range_are_explained_next_to_the_control(control, typed, used, words):
+    lab = LabExplorer(debounce_s=0)
+    c = getattr(lab, control)
+    c.text.value = typed
+    assert c.slider.value == pytest.approx(used) and c.text.value == pytest.approx(used)
+    assert words in c.note.value and "using" in c.note.value and c.note.layout.display != "none"
+    c.text.value = c.slider.value  # a good value clears nothing it should not
+    c.value = c.slider.min
+    assert c.note.value == "" and c.note.layout.display == "none"
+
+
+def test_ff_moves_are_blitted_and_match_a_full_redraw():
+    """While only FF moves the picture is blitted; the pixels equal a full redraw of the same state."""
+    import io
+
+    from PIL import Image
+
+    lab = LabExplorer(debounce_s=0)
+    lab.ff.value = 1.0
+    lab.ff.value = 1.05
+    assert lab.figure.last_draw == "blit"
+    blit = np.asarray(Image.open(io.BytesIO(lab.image.value)))
+    full = np.asarray(Image.open(io.BytesIO(lab.figure.png(full=True))))
+    assert blit.shape == full.shape and np.array_equal(blit, full)
+    lab.coulomb.value = 3.0  # a new setting redraws everything
+    assert lab.last_timing["draw"] == "full"
+
+
+def test_legends_sit_outside_the_panels_and_text_is_readable():
+    lab = LabExplorer(debounce_s=0)
+    fig = lab.figure.fig
+    assert all(ax.get_legend() is None for ax in fig.axes)
+    renderer = fig.canvas.get_renderer()
+    legend_box = lab.figure.legend.get_window_extent(renderer)
+    for ax in fig.axes:
+        assert not legend_box.overlaps(ax.get_window_extent(renderer))
+    # tick labels at least 12 px tall at the image's natural size
+    size_px = min(t.get_fontsize() for ax in fig.axes for t in ax.get_xticklabels()) * lab.figure.dpi / 72
+    assert size_px >= 12
+
+
+def test_a_new_setting_shows_the_runs_first_then_the_curve():
+    import asyncio
+
+    async def scenario():
+        lab = LabExplorer(debounce_s=0.01)
+        lab.coulomb.value = 3.0
+        await asyncio.sleep(0.05)
+        first = (lab.last_timing.get("curve_deferred"), lab.last_view.cost_curve is None)
+        for _ in range(100):
+            await asyncio.sleep(0.05)
+            if lab.last_view.cost_curve is not None:
+                break
+        return lab, first
+
+    lab, first = _run_in_loop(scenario())
+    assert first == (True, True)
+    assert lab.last_view.cost_curve is not None and abs(lab.last_view.ff_best_on_curve - 3.0) <= 0.125 + 1e-9
+    assert "computing" not in lab.busy.value
+
+
+def test_lab_says_when_the_stage_does_not_move():
+    lab = LabExplorer(LabSettings(coulomb_a=1e6), debounce_s=0)
+    assert "does not move" in lab.notes.value and "friction exceeds the drive" in lab.notes.value
+    assert "∞" in lab.metrics.value  # never a J = 0 that reads as perfect
+
+
+@pytest.mark.parametrize("change, name", [
+    ({"ff_max": -1}, "ff_max"), ({"curve_points": 0}, "curve_points"), ({"f0_hz": 3.0}, "f0_hz"),
+    ({"amplitude_m": 0.0}, "amplitude_m"), ({"harmonics": 1}, "harmonics"),
+    ({"derivative_cutoff_hz": -5.0}, "derivative_cutoff_hz"),
+])
+def test_bad_settings_name_the_setting(change, name):
+    m = LabModel()
+    before = m.settings
+    with pytest.raises(ValueError, match=rf"^{name}") as info:
+        m.set(**change)
+    assert "ff_gains" not in str(info.value) and "10000 Hz must" not in str(info.value)
+    assert m.settings == before
+
+
+def test_unknown_setting_is_a_type_error():
+    with pytest.raises(TypeError, match="unknown setting"):
+        LabModel().set(friction=2.0)
+
+
+def test_simulator_state_is_reported():
+    from shaketable_lab.widgets.explorer import _simulator_state
+
+    LabModel().evaluate(0.0)
+    assert _simulator_state() == "loaded"
+
+
+def test_chapter_checks_leave_the_students_lab_alone():
+    """The hidden cells of chapter 11 must not move the student's sliders or keep check objects."""
+    from pathlib import Path
+
+    import nbformat
+
+    nb = nbformat.read(Path(__file__).resolve().parent.parent / "book" / "11_interactive_lab.ipynb", 4)
+    hidden = [c.source for c in nb.cells if c.cell_type == "code" and "remove-cell" in c.metadata.get("tags", [])]
+    assert hidden
+    for src in hidden:
+        assert "lab." not in src.replace("_lab.", "") and "lab =" not in src, src[:120]
+
+
+def test_static_sliders_announce_values_and_have_distinct_names():
+    import re
+
+    pages = [static_fallback_html(g) for g in ("lab-friction", "lab-noise")]
+    names = [n for p in pages for n in re.findall(r"aria-label='([^']*)'", p) if "," in n]
+    assert len(names) == 4 and len(set(names)) == 4
+    for p in pages:
+        texts = re.findall(r"aria-valuetext='([^']*)'", p)
+        assert texts and all(re.fullmatch(r"[0-9.]+ (A|mm)", t) for t in texts), texts
+        assert "aria-live='polite'" in p and "stl-caption" in p
+        alt = re.search(r"<img src='[^']*' alt='([^']*)'", p).group(1)
+        assert "FF gain 0 A" in alt and "lab panels for the chosen values" not in alt
+
+
+def test_static_alt_texts_follow_the_frames():
+    for grid, spec in STATIC_GRIDS.items():
+        alts = frame_alt_texts(grid)
+        assert len(alts) == int(np.prod([len(a[3]) for a in spec["axes"]])) and len(set(alts)) == len(alts)
+    # the frame at FF = 2 A, F_c = 2 A names both values
+    axes = STATIC_GRIDS["lab-friction"]["axes"]
+    flat = axes[0][3].index(2.0) * len(axes[1][3]) + axes[1][3].index(2.0)
+    assert "FF gain 2 A, friction F_c 2 A" in frame_alt_texts("lab-friction")[flat]
