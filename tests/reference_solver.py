@@ -137,3 +137,70 @@ def sampled_lugre_loop(n_samples, *, fs, F_c, F_s, v_s, sigma0, sigma1, sigma2, 
         if not solver.successful():
             raise RuntimeError(f"LSODA failed at sample {k}")
     return x
+
+
+def sampled_loop(n_samples, *, fs, F_c, F_s, v_s, b, FF, f0, A, K_f, K_P, K_D,
+                 rtol=1e-11, atol=1e-15):
+    """States at the sample instants of the sampled PD loop with Coulomb, viscous or Stribeck friction.
+
+    The loop the simulator runs (backward-difference derivative, no filter, zero-order hold):
+    y_k = x_k, e_k = r_k - y_k, d_k = (e_k - e_{k-1}) fs (0 at k = 0),
+    i_k = K_P e_k + K_D d_k + FF sgn(dr/dt(t_k)), held over [t_k, t_{k+1}), and
+
+        K_f v' = i_k - s (F_c + (F_s - F_c) exp(-(v/v_s)^2)) - b v   while sliding in direction s,
+
+    with sticking: a stage at rest stays at rest while |i_k| <= F_s (static friction equals i_k),
+    and slides in the direction of i_k otherwise.  Each sliding phase is integrated by
+    solve_ivp (DOP853) with a terminal event where v reaches zero; the law is written out here,
+    independently of :mod:`shaketable_lab.friction` and the kernel.
+
+    Returns
+    -------
+    x, v, F : numpy.ndarray
+        Position (m), velocity (m/s) and friction (A) at each sample instant t_k = k/fs;
+        the friction at an instant of rest is the static friction, i_k clipped to +-F_s.
+    """
+    w = 2 * math.pi * f0
+    h = 1.0 / fs
+
+    def law(v, s):
+        return s * (F_c + (F_s - F_c) * math.exp(-(v / v_s) ** 2)) + b * v
+
+    x, v, stuck = 0.0, 0.0, True
+    xs, vs, Fs = (np.empty(n_samples) for _ in range(3))
+    e_prev = 0.0
+    for k in range(n_samples):
+        t = k * h
+        e = A * math.sin(w * t) - x
+        d = 0.0 if k == 0 else (e - e_prev) * fs
+        e_prev = e
+        rd = math.cos(w * t)
+        cur = K_P * e + K_D * d + FF * (1.0 if rd > 0 else (-1.0 if rd < 0 else 0.0))
+        xs[k], vs[k] = x, v
+        Fs[k] = (max(-F_s, min(F_s, cur)) if stuck else law(v, math.copysign(1.0, v)))
+        rem = h
+        while rem > 1e-15 * h:
+            if stuck:
+                if abs(cur) <= F_s:
+                    break
+                s, stuck = math.copysign(1.0, cur), False
+            else:
+                s = math.copysign(1.0, v)
+
+            def rhs(_, z, s=s):
+                return [z[1], (cur - law(z[1], s)) / K_f]
+
+            def stop(_, z):
+                return z[1]
+
+            stop.terminal = True
+            stop.direction = -s
+            sol = solve_ivp(rhs, (0.0, rem), [x, v], method="DOP853", rtol=rtol, atol=atol,
+                            events=stop)
+            x, v = float(sol.y[0, -1]), float(sol.y[1, -1])
+            if sol.status == 1:  # the velocity reached zero: decide stick or slip there
+                v, stuck = 0.0, True
+                rem -= float(sol.t[-1])
+            else:
+                rem = 0.0
+    return xs, vs, Fs
