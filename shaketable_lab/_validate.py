@@ -38,6 +38,7 @@ __all__ = [
     "ParameterError",
     "ParameterTypeError",
     "show",
+    "literal",
     "real",
     "finite",
     "positive",
@@ -107,12 +108,17 @@ def show(value, limit: int = 40) -> str:
         else:
             text = f"{'-' if value < 0 else ''}{digits[0]}.{digits[1:6]}e+{len(digits) - 1}"
     elif isinstance(value, (float, np.floating)):
-        text = repr(float(value)) if math.isfinite(value) else str(float(value))
+        text = f"{float(value):.10g}"
     elif isinstance(value, str):
         text = repr(value if len(value) <= limit else value[:limit] + "…")
     else:
         text = type(value).__name__
     return text.replace("{", "{{").replace("}", "}}")
+
+
+def literal(text) -> str:
+    """``text`` made safe inside a :class:`ParameterError` template (braces doubled)."""
+    return str(text).replace("{", "{{").replace("}", "}}")
 
 
 def _type_error(name: str, what: str, value) -> ParameterTypeError:

@@ -334,9 +334,11 @@ def write_record(path, columns: dict, *, fmt: str = "%.12g") -> None:
             if os.geteuid() == 0 and (old.st_uid, old.st_gid) != (0, 0):
                 os.chown(tmp, old.st_uid, old.st_gid)
         os.replace(tmp, target)
-    except BaseException:
+    except BaseException as exc:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(exc, OSError) and exc.filename is None:  # say which file failed
+            raise OSError(exc.errno, exc.strerror or str(exc), os.fspath(path)) from exc
         raise
 
 

@@ -188,7 +188,7 @@ class HarmonicAnalysis:
         return rows
 
 
-def check_fundamental(analysis: HarmonicAnalysis, *, name: str = "y",
+def check_fundamental(analysis: HarmonicAnalysis, *, name: str = "the output y",
                       reference_ratio: float | None = None) -> None:
     """Refuse a record whose output has no fundamental: the table does not move.
 
@@ -202,7 +202,7 @@ def check_fundamental(analysis: HarmonicAnalysis, *, name: str = "y",
     analysis : HarmonicAnalysis
         One record (no batch axis).
     name : str
-        The output, for the message (a column name, say).
+        The output, for the message (``"the output column 'y'"``, say).
     reference_ratio : float or None
         Also refuse when :math:`|\\bar Y(\\omega_0)| <` ``reference_ratio`` ·
         :math:`|\\bar U(\\omega_0)|` — for an output in the input's units (the
@@ -225,17 +225,20 @@ def check_fundamental(analysis: HarmonicAnalysis, *, name: str = "y",
     if not bool(analysis.fundamental_detected):
         floor = float(np.sqrt(analysis.variance[1] * analysis.threshold))
         raise ValueError(
-            f"{name}: the output has no fundamental at f0 = {analysis.f0_hz:g} Hz "
+            f"{name} has no fundamental at f0 = {analysis.f0_hz:g} Hz "
             f"(|Y_1| = {y1:.3g}, detection threshold {floor:.3g}, largest bin "
             f"{float(analysis.amplitude.max()):.3g}): the stage does not move (is the friction "
             "beyond what the drive can give, or the output column constant?); no HOSIDF or "
             "cost can be computed")
     if reference_ratio is not None and y1 < reference_ratio * u1:
         raise ValueError(
-            f"{name}: the stage hardly moves: |Y_1| = {y1:.3g} is {100 * y1 / u1:.3g} % of the "
+            f"{name} hardly moves: |Y_1| = {y1:.3g} is {100 * y1 / u1:.3g} % of the "
             f"reference's |U_1| = {u1:.3g} (below {100 * reference_ratio:g} %); friction "
             "exceeds the drive, and no HOSIDF or cost would mean anything")
 
+
+_LARGEST_VALUE = 1e150
+"""Largest magnitude of a record's samples: squares of the bins must stay in float64's range."""
 
 _ROUNDOFF_RATIO = 1e-12
 """Bins below this fraction of a record's largest bin are round-off, not signal."""
@@ -330,6 +333,12 @@ def analyze_harmonics(u, y, *, fs_hz: float, f0_hz: float, harmonics: int = 10,
     if u.ndim != 1 or y.shape[-1] != u.size:
         raise _validate.ParameterError(f"{{0}} must be 1-D and {{1}} must end with the same "
                                        f"length; got {u.shape}, {y.shape}", "u", "y")
+    for name, arr in (("u", u), ("y", y)):
+        peak = float(np.max(np.abs(arr))) if arr.size else 0.0
+        if peak > _LARGEST_VALUE:
+            raise _validate.ParameterError(
+                f"{{0}} holds values up to {peak:.3g}, beyond {_LARGEST_VALUE:g}: their squares "
+                "(the variances of Eq. 4) would overflow; rescale the record", name)
     skip_periods = _validate.whole_number("skip_periods", skip_periods)
     P = _validate.whole_multiple("fs_hz", fs_hz, f0_hz, n_periods=u.size * f0_hz / fs_hz)
     N = u.size // P - skip_periods

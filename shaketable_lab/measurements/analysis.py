@@ -97,7 +97,7 @@ class MeasuredAnalysis:
         noise = float(np.sqrt(a.average_variance))
         return {
             "file": m.path, "format": m.format, "input": self.input, "output": self.output,
-            "f0": a.f0_hz, "fs": a.fs_hz, "f0_hz": a.f0_hz, "fs_hz": a.fs_hz,
+            "f0": a.f0_hz, "fs": m.fs_hz, "f0_hz": a.f0_hz, "fs_hz": m.fs_hz,
             "f0_estimated_hz": self.f0_estimated_hz, "f0_resolution_hz": self.f0_resolution_hz,
             "estimator": self.estimator, "method": self.method,
             "periods": a.n_periods, "eta": a.eta, "threshold": a.threshold,
@@ -162,21 +162,30 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
     Raises
     ------
     ValueError
-        For a missing column, too short a record, K beyond Nyquist, or a bad option.
+        For a missing column, too short a record, K beyond Nyquist, a bad
+        option, a constant input, or an output without a fundamental (the
+        stage does not move: :func:`~shaketable_lab.hosidf.check_fundamental`).
+    TypeError
+        For a ``measurement`` or ``method`` of the wrong type.
     """
-    from ..hosidf import DEFAULT_FLOOR_RATIO, HarmonicAnalysis, analyze_harmonics
-    from ..tuning import COST_METHODS, hosidf_cost
+    from ..hosidf import (DEFAULT_FLOOR_RATIO, MIN_MOTION_RATIO, HarmonicAnalysis,
+                          analyze_harmonics, check_fundamental)
+    from ..tuning import _check_method, hosidf_cost
 
     m = measurement
     f0_hz = _validate.positive("f0_hz", f0_hz)
     eta = _validate.in_open_interval("eta", eta, 0.0, 1.0)
     scale = _validate.finite("scale", scale)
     if scale == 0:
-        raise ValueError("scale must not be 0")
-    if method not in COST_METHODS:
-        raise ValueError(f"method must be one of {', '.join(COST_METHODS)}, got {method!r}")
+        raise _validate.ParameterError("{0} must not be 0", "scale")
+    if not isinstance(measurement, Measurement):
+        raise _validate.ParameterTypeError(
+            f"{{0}} must be a Measurement (see read_measurement), got {type(measurement).__name__}",
+            "measurement")
+    method = _check_method(method)
     if detrend not in (None, "none", "linear"):
-        raise ValueError(f"detrend must be 'linear' or None, got {detrend!r}")
+        raise _validate.ParameterError(f"{{0}} must be 'linear' or None, got "
+                                       f"{_validate.show(detrend)}", "detrend")
     K = _validate.whole_number("harmonics", harmonics, minimum=2)
     skip_periods = _validate.whole_number("skip_periods", skip_periods)
     fs = m.fs_hz
@@ -186,6 +195,14 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
     in_name, out_name = m.resolve(input), m.resolve(output)
     u = m.columns[in_name]
     y = m.columns[out_name] * scale
+    for name, column, values in (("input", in_name, u), ("output", out_name, y)):
+        peak = float(np.max(np.abs(values))) if values.size else 0.0
+        if not peak <= 1e150:  # squares (variances, least squares) must stay finite
+            raise _validate.ParameterError(
+                f"{_validate.literal(m.path)}: the {name} column "
+                f"{_validate.literal(repr(column))} reaches {peak:.3g}"
+                f"{' after {0} = ' + format(scale, 'g') if name == 'output' else ''}, beyond "
+                "1e150: its squares would overflow", "scale")
     t = m.t_s
     found = []
 
@@ -198,7 +215,7 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
     N = int(np.floor(n_total + 1e-9)) - skip_periods
     # whole samples per period: the DFT on P = round(fs/f0) may slip by at most 0.01 sample over
     # the whole record, else (e.g. fs/f0 = 3333.33) the least-squares fit runs instead
-    whole = round(ratio) >= 1 and abs(ratio - round(ratio)) * max(n_total, 1.0) <= 0.01
+    whole = _validate.samples_per_period(fs, f0_hz, n_total) is not None
     if N < 2:
         raise ValueError(f"{m.path}: at least 2 whole periods are needed after skipping "
                          f"{skip_periods}; the record holds {n_total:.3g} periods of {T0:.6g} s")
@@ -218,6 +235,12 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
         y = y - slope * (t - t_start)
     # the input: its own frequency, DC, distortion beyond noise
     sel = slice(edges[0], edges[-1])
+    span_in = float(np.ptp(u[sel])) if edges[-1] > edges[0] else 0.0
+    if not span_in > 1e-12 * max(float(np.max(np.abs(u[sel]))), np.finfo(float).tiny):
+        raise ValueError(f"{m.path}: the input column {in_name!r} is constant "
+                         f"({float(u[sel][0]) if edges[-1] > edges[0] else 0.0:.6g}) over the "
+                         "analysed window: it has no component at f0, so no HOSIDF can be "
+                         "computed; is it the excitation?")
     f_est, amp_in, dc_in = estimate_frequency(u[sel], fs)
     duration = N * T0
     tt = t[sel] - t[sel][0]
@@ -268,6 +291,12 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
         analysis = HarmonicAnalysis(f0_hz, fs, np.arange(K + 1), N, eta, DEFAULT_FLOOR_RATIO,
                                     bins[0], bins[1])
         estimator, used = "least-squares", int(edges[-1] - edges[0])
+    check_fundamental(analysis, name=f"{m.path}: the output column {out_name!r}")
+    u1, y1 = float(np.abs(analysis.U[1])), float(analysis.amplitude[1])
+    if y1 < MIN_MOTION_RATIO * u1:
+        warn("no_motion", f"the output {out_name!r} has a fundamental of {y1:.3g}, "
+             f"{100 * y1 / u1:.3g} % of the input's {u1:.3g}: if both are positions, the stage "
+             "hardly moves (friction beyond the drive?) and the harmonics mean little")
     cost = float(hosidf_cost(analysis, method=method))
     if method == "paper":
         in_cost = tuple(int(k) for k in np.nonzero(analysis.significant[2:])[0] + 2)

@@ -1,0 +1,53 @@
+"""Issue 12, signals: SIGTERM and SIGINT during ``simulate --csv`` remove the temporary file,
+print one line and exit 143 / 130; the target is never half-written."""
+
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+
+def start_long_write(tmp_path):
+    # 300 periods = 3 million rows: writing them takes seconds, so the signal lands mid-write
+    return subprocess.Popen([sys.executable, "-m", "shaketable_lab", "simulate", "--periods",
+                             "300", "--csv", "big.csv"], cwd=tmp_path, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def wait_for_temporary_file(tmp_path, proc, timeout_s=120.0):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        tmp = [p for p in tmp_path.iterdir() if p.name.startswith(".tmp-") and p.suffix == ".csv"]
+        if tmp and tmp[0].stat().st_size > 0:
+            return tmp[0]
+        if proc.poll() is not None:
+            pytest.fail(f"the run ended before writing: {proc.stderr.read()}")
+        time.sleep(0.02)
+    proc.kill()
+    pytest.fail("no temporary file appeared")
+
+
+@pytest.mark.parametrize("sig, status, word", [(signal.SIGTERM, 143, "SIGTERM"),
+                                               (signal.SIGINT, 130, "interrupted")])
+def test_a_signal_mid_write_removes_the_temporary_file(tmp_path, sig, status, word):
+    (tmp_path / "big.csv").write_text("the previous run\n")
+    proc = start_long_write(tmp_path)
+    wait_for_temporary_file(tmp_path, proc)
+    proc.send_signal(sig)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == status, err
+    assert err.count("\n") == 1 and word in err and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["big.csv"]
+    assert (tmp_path / "big.csv").read_text() == "the previous run\n"
+
+
+def test_the_handler_is_restored_after_main():
+    import io
+
+    from shaketable_lab.cli import main
+
+    before = signal.getsignal(signal.SIGTERM)
+    assert main(["simulate", "--periods", "1"], out=io.StringIO(), err=io.StringIO()) == 0
+    assert signal.getsignal(signal.SIGTERM) is before
