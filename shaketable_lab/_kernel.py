@@ -54,12 +54,21 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from . import friction as _law
+
 LAW_EXACT, LAW_STRIBECK, LAW_LUGRE = 0, 1, 2
+
+
+# The friction laws are friction.py's own functions, compiled here (one copy of each law).
+_sliding_friction = njit(cache=True, inline="always")(_law.sliding_friction_a)
+_static_friction = njit(cache=True, inline="always")(_law.static_friction_a)
+_lugre_friction = njit(cache=True, inline="always")(_law.lugre_friction_a)
 
 
 @njit(cache=True, inline="always")
 def _slide_level(speed, F_c, F_s, v_s):
-    return F_c + (F_s - F_c) * math.exp(-(speed / v_s) ** 2)
+    """The Stribeck level g(|v|), A."""
+    return _sliding_friction(speed, 1.0, F_c, F_s, v_s, 0.0)
 
 
 @njit(cache=True, inline="always")
@@ -129,13 +138,13 @@ def _advance_stribeck(x, v, stuck, cur, h, inv_K_f, F_c, F_s, v_s, b, n_sub):
         crossed = False
         while rem > 1e-15 * h:
             dt = hs if hs < rem else rem
-            k1 = (cur - s * _slide_level(abs(v), F_c, F_s, v_s) - b * v) * inv_K_f
+            k1 = (cur - _sliding_friction(v, s, F_c, F_s, v_s, b)) * inv_K_f
             v2 = v + 0.5 * dt * k1
-            k2 = (cur - s * _slide_level(abs(v2), F_c, F_s, v_s) - b * v2) * inv_K_f
+            k2 = (cur - _sliding_friction(v2, s, F_c, F_s, v_s, b)) * inv_K_f
             v3 = v + 0.5 * dt * k2
-            k3 = (cur - s * _slide_level(abs(v3), F_c, F_s, v_s) - b * v3) * inv_K_f
+            k3 = (cur - _sliding_friction(v3, s, F_c, F_s, v_s, b)) * inv_K_f
             v4 = v + dt * k3
-            k4 = (cur - s * _slide_level(abs(v4), F_c, F_s, v_s) - b * v4) * inv_K_f
+            k4 = (cur - _sliding_friction(v4, s, F_c, F_s, v_s, b)) * inv_K_f
             v_new = v + dt * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0
             if s * v_new <= 0.0:
                 # the velocity reaches zero inside the sub-step: interpolate the instant
@@ -155,12 +164,9 @@ def _advance_stribeck(x, v, stuck, cur, h, inv_K_f, F_c, F_s, v_s, b, n_sub):
 
 
 @njit(cache=True, inline="always")
-def _bristle_rate_coefficient(speed, F_c, dF, inv_v_s, s0, s0_over_F_c):
-    """lambda = sigma_0 |v| / g(v); the exponential is skipped where it is below 1e-18."""
-    u = speed * inv_v_s
-    if u > 6.5:
-        return s0_over_F_c * speed
-    return s0 * speed / (F_c + dF * math.exp(-u * u))
+def _bristle_rate_coefficient(speed, F_c, F_s, v_s, s0):
+    """lambda = sigma_0 |v| / g(v), 1/s: the rate at which the bristle deflection relaxes."""
+    return s0 * speed / _slide_level(speed, F_c, F_s, v_s)
 
 
 @njit(cache=True, inline="always")
@@ -181,16 +187,13 @@ def _advance_lugre(x, v, z, cur, h, n_sub, inv_K_f, F_c, F_s, v_s, s0, s1, s2):
     """Advance one hold interval with LuGre friction (see the module notes); return (x, v, z)."""
     hs = h / n_sub
     inv_hs = 1.0 / hs
-    dF = F_s - F_c
-    inv_v_s = 1.0 / v_s
-    s0_over_F_c = s0 / F_c
     for _ in range(n_sub):
-        lam0 = _bristle_rate_coefficient(abs(v), F_c, dF, inv_v_s, s0, s0_over_F_c)
+        lam0 = _bristle_rate_coefficient(abs(v), F_c, F_s, v_s, s0)
         zdot_p = (v - lam0 * z) / (1.0 + lam0 * hs)
         f_p = s0 * (z + 0.5 * hs * zdot_p) + s1 * zdot_p + s2 * v
         v_p = v + hs * (cur - f_p) * inv_K_f
         v_m = 0.5 * (v + v_p)
-        y = _bristle_rate_coefficient(abs(v_m), F_c, dF, inv_v_s, s0, s0_over_F_c) * hs
+        y = _bristle_rate_coefficient(abs(v_m), F_c, F_s, v_s, s0) * hs
         p1, p2, p3 = _phi123(y)
         slope_h2 = (v_p - v) * hs  # dv/dt * h^2
         z_end = (1.0 - y * p1) * z + v * hs * p1 + slope_h2 * p2
@@ -278,14 +281,12 @@ def _closed_loop(r, rdot, rddot, noise, dt, K_f, K_P, K_D, alpha, acc_gain, ff_m
                 i_out[j, k] = cur
             if store_f:
                 if lj == LAW_LUGRE:
-                    lam = _bristle_rate_coefficient(abs(v), fc, fs_ - fc, 1.0 / vs, s0, s0 / fc)
-                    f_out[j, k] = s0 * z + s1 * (v - lam * z) + bj * v
+                    f_out[j, k] = _lugre_friction(v, z, _slide_level(abs(v), fc, fs_, vs),
+                                                  s0, s1, bj)
                 elif stuck:
-                    f_out[j, k] = cur if abs(cur) <= fs_ else (fs_ if cur > 0.0 else -fs_)
+                    f_out[j, k] = _static_friction(cur, fs_)
                 else:
-                    sv = 1.0 if v > 0.0 else -1.0
-                    level = _slide_level(abs(v), fc, fs_, vs) if lj == LAW_STRIBECK else fc
-                    f_out[j, k] = sv * level + bj * v
+                    f_out[j, k] = _sliding_friction(v, 1.0 if v > 0.0 else -1.0, fc, fs_, vs, bj)
             if lj == LAW_EXACT:
                 x, v, stuck = _advance_exact(x, v, stuck, cur, dt, inv_K_f, K_f, fc, fs_, bj)
             elif lj == LAW_STRIBECK:

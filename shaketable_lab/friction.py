@@ -48,7 +48,77 @@ import numpy as np
 
 from . import _validate
 
-__all__ = ["Friction", "Coulomb", "Viscous", "Stribeck", "NoFriction", "LuGre"]
+__all__ = ["Friction", "Coulomb", "Viscous", "Stribeck", "NoFriction", "LuGre",
+           "sliding_friction_a", "static_friction_a", "lugre_friction_a"]
+
+
+# The laws, once.  Each is one expression of numpy ufuncs, so it takes scalars or arrays here
+# and compiles unchanged in the simulator's numba kernel (``shaketable_lab._kernel`` wraps these
+# very functions); none calls another, which a compiled function could not do with plain ones.
+
+def sliding_friction_a(velocity_m_s, direction, coulomb_a, static_a, stribeck_velocity_m_s,
+                       viscous_a_s_per_m):
+    r"""Friction while sliding, A: :math:`s\,(F_c + (F_s - F_c)e^{-(|v|/v_s)^2}) + b v`.
+
+    Parameters
+    ----------
+    velocity_m_s : float or array_like
+        Velocity v, m/s.
+    direction : float or array_like
+        Direction of sliding s (+1 or -1; :math:`\mathrm{sgn}(v)` away from a zero crossing,
+        0 gives the viscous term alone).  With ``direction = 1`` and ``viscous_a_s_per_m = 0``
+        this is the Stribeck level :math:`g(|v|)`.
+    coulomb_a, static_a, stribeck_velocity_m_s, viscous_a_s_per_m : float
+        :math:`F_c` (A), :math:`F_s` (A), :math:`v_s` (m/s) and :math:`b` (A·s/m).
+
+    Examples
+    --------
+    >>> float(sliding_friction_a(0.01, 1.0, 2.0, 3.0, 0.01, 5.0))  # 2 + e^-1 + 0.05
+    2.417879441171442
+    """
+    return (direction * (coulomb_a + (static_a - coulomb_a)
+                         * np.exp(-(np.abs(velocity_m_s) / stribeck_velocity_m_s) ** 2))
+            + viscous_a_s_per_m * velocity_m_s)
+
+
+def static_friction_a(drive_a, static_a):
+    r"""Friction of a stage at rest, A: it balances the drive up to the breakaway level.
+
+    :math:`F = \max(-F_s, \min(F_s, i))`: the stage stays at rest while :math:`|i| \le F_s`.
+
+    Parameters
+    ----------
+    drive_a : float or array_like
+        The net drive i on the stage, A.
+    static_a : float
+        The breakaway level :math:`F_s`, A.
+
+    Examples
+    --------
+    >>> float(static_friction_a(-4.0, 3.0)), float(static_friction_a(1.5, 3.0))
+    (-3.0, 1.5)
+    """
+    return np.minimum(np.maximum(drive_a, -static_a), static_a)
+
+
+def lugre_friction_a(velocity_m_s, deflection_m, level_a, sigma0_a_per_m, sigma1_a_s_per_m,
+                     sigma2_a_s_per_m):
+    r"""LuGre friction, A: :math:`\sigma_0 z + \sigma_1 \dot z + \sigma_2 v` with
+    :math:`\dot z = v - \sigma_0 |v| z / g(v)`.
+
+    Parameters
+    ----------
+    velocity_m_s, deflection_m : float or array_like
+        Velocity v (m/s) and bristle deflection z (m).
+    level_a : float or array_like
+        The Stribeck level :math:`g(v)`, A (:func:`sliding_friction_a` with direction 1, b = 0).
+    sigma0_a_per_m, sigma1_a_s_per_m, sigma2_a_s_per_m : float
+        Bristle stiffness, bristle damping and viscous coefficient.
+    """
+    return (sigma0_a_per_m * deflection_m
+            + sigma1_a_s_per_m * (velocity_m_s - sigma0_a_per_m * np.abs(velocity_m_s)
+                                  * deflection_m / level_a)
+            + sigma2_a_s_per_m * velocity_m_s)
 
 
 @dataclass(frozen=True)
@@ -101,9 +171,7 @@ class Friction:
         :math:`\\mathrm{sgn}(0)`.
         """
         v = np.asarray(velocity_m_s, dtype=float)
-        level = self.coulomb_a + (self.static_a - self.coulomb_a) * np.exp(
-            -(np.abs(v) / self.stribeck_velocity_m_s) ** 2)
-        return np.sign(v) * level + self.viscous_a_s_per_m * v
+        return sliding_friction_a(v, np.sign(v), *self.kernel_parameters())
 
     def scaled(self, factor: float) -> "Friction":
         """The same law with every level (F_c, F_s, b) multiplied by ``factor`` >= 0."""
@@ -269,8 +337,8 @@ class LuGre(Friction):
     def level(self, velocity_m_s) -> np.ndarray:
         """:math:`g(v) = F_c + (F_s - F_c) e^{-(v/v_s)^2}`, A."""
         v = np.asarray(velocity_m_s, dtype=float)
-        return self.coulomb_a + (self.static_a - self.coulomb_a) * np.exp(
-            -(v / self.stribeck_velocity_m_s) ** 2)
+        return sliding_friction_a(v, 1.0, self.coulomb_a, self.static_a,
+                                  self.stribeck_velocity_m_s, 0.0)
 
     def bristle_rate(self, velocity_m_s, deflection_m) -> np.ndarray:
         """:math:`\\dot z = v - \\sigma_0 |v| z / g(v)`, m/s.
@@ -296,10 +364,9 @@ class LuGre(Friction):
             Bristle deflection z, m.
         """
         v = np.asarray(velocity_m_s, dtype=float)
-        z = np.asarray(deflection_m, dtype=float)
-        return (self.bristle_stiffness_a_per_m * z
-                + self.bristle_damping_a_s_per_m * self.bristle_rate(v, z)
-                + self.viscous_a_s_per_m * v)
+        return lugre_friction_a(v, np.asarray(deflection_m, dtype=float), self.level(v),
+                                self.bristle_stiffness_a_per_m, self.bristle_damping_a_s_per_m,
+                                self.viscous_a_s_per_m)
 
     def scaled(self, factor: float) -> "LuGre":
         """The same law with every force coefficient (F_c, F_s, σ0, σ1, σ2) times ``factor`` > 0.

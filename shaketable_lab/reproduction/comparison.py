@@ -29,7 +29,20 @@ __all__ = ["harmonic_suppression", "CompensationComparison", "compare_compensati
 
 
 def harmonic_suppression(uncompensated, compensated, k_min: int = 2) -> float:
-    """Ratio of the summed higher-harmonic amplitudes k >= k_min, uncompensated over compensated."""
+    """Ratio of the summed higher-harmonic amplitudes k >= k_min, uncompensated over compensated.
+
+    Parameters
+    ----------
+    uncompensated, compensated : HarmonicAnalysis
+        The analyses of the two runs (FF = 0 and FF = FF*).
+    k_min : int
+        The lowest harmonic counted (default 2: every harmonic above the fundamental).
+
+    Returns
+    -------
+    float
+        The ratio (``inf`` when the compensated run has no higher harmonics).
+    """
     a = uncompensated.amplitude[k_min:].sum()
     b = compensated.amplitude[k_min:].sum()
     return float(a / b) if b > 0 else math.inf
