@@ -144,3 +144,25 @@ def test_nbval_fails_when_a_model_parameter_changes(tmp_path):
     assert ok.returncode == 0, ok.stdout[-2000:]
     failed = _nbval(bad, tmp_path)
     assert failed.returncode != 0 and "AssertionError" in failed.stdout
+
+
+READABLE = [p for p in NOTEBOOKS if not p.name.startswith("11_")]
+
+
+@pytest.mark.parametrize("path", READABLE, ids=lambda p: p.name)
+def test_no_visible_cell_ends_in_a_bare_tuple_or_dict(path):
+    """A result is shown as a table with units (shaketable_lab.result_table), not as a raw tuple/dict repr."""
+    import ast
+
+    for cell in _cells(path):
+        if cell["cell_type"] != "code" or "remove-cell" in cell["metadata"].get("tags", []):
+            continue
+        src = "".join(cell["source"])
+        try:
+            body = ast.parse(src).body
+        except SyntaxError:  # IPython magics
+            continue
+        if body and isinstance(body[-1], ast.Expr):
+            shown = body[-1].value
+            assert not isinstance(shown, (ast.Tuple, ast.Dict, ast.DictComp, ast.Set, ast.List, ast.ListComp)), (
+                f"{path.name}: a cell shows a bare {type(shown).__name__.lower()}: {src[-120:]!r}")
