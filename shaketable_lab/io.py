@@ -162,6 +162,15 @@ def describe_path(path) -> str | None:
 
     A symbolic link is followed; a link to nothing is ``"a symbolic link to a missing file"``;
     a path that does not exist gives ``None``.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The path to look at (nothing is opened).
+
+    Returns
+    -------
+    str or None
     """
     path = os.fspath(path)
     try:

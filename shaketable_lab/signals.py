@@ -110,7 +110,13 @@ class SampledReference:
 
 
 def as_generator(seed) -> np.random.Generator:
-    """A :class:`numpy.random.Generator` from a seed (int) or an existing generator."""
+    """A :class:`numpy.random.Generator` from a seed (int) or an existing generator.
+
+    Parameters
+    ----------
+    seed : int or numpy.random.Generator
+        A whole number >= 0 (a type error otherwise), or a generator, returned as it is.
+    """
     if isinstance(seed, np.random.Generator):
         return seed
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
