@@ -52,13 +52,13 @@ def test_viscous_coefficient_scales_the_drag():
 
 def test_static_level_and_stribeck_velocity():
     coulomb = run_json("simulate", *SHORT)["rms_error"]
-    got = run_json("simulate", *SHORT, "--friction-model", "stribeck", "--static", "3",
-                   "--stribeck-velocity", "0.002")["rms_error"]
-    assert got == pytest.approx(rms(friction=Stribeck(2.0, 3.0, 0.002)), rel=1e-12)
+    got = run_json("simulate", *SHORT, "--friction-model", "stribeck", "--static", "4",
+                   "--stribeck-velocity", "0.002")["rms_error"]  # not the default 1.5·F_c = 3 A
+    assert got == pytest.approx(rms(friction=Stribeck(2.0, 4.0, 0.002)), rel=1e-12)
     assert got > coulomb  # a breakaway level above F_c holds the stage longer at reversals
-    wider = run_json("simulate", *SHORT, "--friction-model", "stribeck", "--static", "3",
+    wider = run_json("simulate", *SHORT, "--friction-model", "stribeck", "--static", "4",
                      "--stribeck-velocity", "0.02")["rms_error"]
-    assert wider == pytest.approx(rms(friction=Stribeck(2.0, 3.0, 0.02)), rel=1e-12)
+    assert wider == pytest.approx(rms(friction=Stribeck(2.0, 4.0, 0.02)), rel=1e-12)
     assert wider > got  # the extra friction persists to higher speeds
 
 
