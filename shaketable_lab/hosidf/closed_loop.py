@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
+from scipy import special  # the F distribution without scipy.stats' 1 s import
 
 from .. import _validate
 from .analysis import DEFAULT_FLOOR_RATIO, HarmonicAnalysis, _frozen, analyze_simulation, f_critical
@@ -218,7 +218,7 @@ class NoiseFloorPrediction:
             Confidence level in (0, 1).
         """
         crit = f_critical(eta, self.n_periods)
-        rate = stats.f.sf(self.variance_inflation * crit, 2, 2 * (self.n_periods - 1))
+        rate = special.fdtrc(2, 2 * (self.n_periods - 1), self.variance_inflation * crit)
         rate[0] = 0.0
         return rate
 
