@@ -95,7 +95,13 @@ def new_figure(nrows: int = 1, ncols: int = 1, **kwargs):
 
 
 def figure_png(fig) -> bytes:
-    """The figure as PNG bytes, on an opaque white background."""
+    """The figure as PNG bytes, on an opaque white background.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to render.
+    """
     import io
 
     buf = io.BytesIO()

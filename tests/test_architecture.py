@@ -61,6 +61,30 @@ def _public_callables():
                 yield f"{name}.{public}", obj
 
 
+def _documented_parameters(doc: str) -> set:
+    """Names listed in a numpydoc ``Parameters`` (or ``Other Parameters``/``Attributes``) section.
+
+    An entry is a line at the section's indentation, ``name : type``, ``a, b : type`` or a bare
+    ``name``; names in the prose below an entry do not count.
+    """
+    names, section = set(), None
+    lines = doc.splitlines()
+    for i, line in enumerate(lines):
+        nxt = lines[i + 1] if i + 1 < len(lines) else ""
+        if nxt.strip() and set(nxt.strip()) == {"-"} and line.strip():
+            section = line.strip()
+            continue
+        if set(line.strip()) == {"-"}:
+            continue
+        if section not in ("Parameters", "Other Parameters", "Attributes", "Keyword Arguments"):
+            continue
+        if not line.strip() or line.startswith((" ", "\t")):
+            continue
+        head = line.split(" : ", 1)[0] if " : " in line else line
+        names.update(part.strip().lstrip("*") for part in head.split(","))
+    return names
+
+
 @pytest.mark.parametrize("qualname, obj", list(_public_callables()), ids=lambda v: v if isinstance(v, str) else "")
 def test_public_arguments_are_documented(qualname, obj):
     doc = inspect.getdoc(obj) or ""
@@ -72,8 +96,16 @@ def test_public_arguments_are_documented(qualname, obj):
         params = inspect.signature(target).parameters
     except (TypeError, ValueError):
         return
+    listed = _documented_parameters(doc)
+    if inspect.isclass(obj) and obj.__init__.__doc__:
+        listed |= _documented_parameters(inspect.getdoc(obj.__init__))
     for p in params.values():
         if p.name in ("self", "cls") or p.kind in (p.VAR_POSITIONAL,):
             continue
-        name = "**" + p.name if p.kind == p.VAR_KEYWORD else p.name
-        assert name.lstrip("*") in doc, f"{qualname}: argument {name} is not documented"
+        assert p.name in listed, f"{qualname}: argument {p.name} is not in its Parameters section"
+
+
+def test_documented_parameters_reads_numpydoc_entries_only():
+    doc = ("Do it.\n\nParameters\n----------\nx : float\n    The x; see y.\na, b : int\n"
+           "    Two.\nflag\n    A bare entry.\n\nReturns\n-------\nz : float\n    Result.")
+    assert _documented_parameters(doc) == {"x", "a", "b", "flag"}

@@ -360,6 +360,11 @@ def fig6_time_response(uncompensated, compensated, *, period=None, zoom_half_wid
 def step_response_figure(responses):
     """Step responses, one line per ``(label, t, x)``; x in m for a 1 m step.
 
+    Parameters
+    ----------
+    responses : iterable of (str, array_like, array_like)
+        Label, time t (s) and position x (m) of each response.
+
     Returns
     -------
     matplotlib.figure.Figure
@@ -528,6 +533,13 @@ def f_test_figure(snr_samples, n_periods: int, eta: float = 0.95):
 def static_hosidf_figure(curves, K: int):
     """Magnitudes :math:`|H_k|` of static nonlinearities: ``curves`` holds ``(label, H)`` with H of length K + 1.
 
+    Parameters
+    ----------
+    curves : sequence of (str, array_like)
+        Label and HOSIDFs :math:`H_0 \\ldots H_K` (output/input^k) of each nonlinearity.
+    K : int
+        The highest harmonic drawn.
+
     Returns
     -------
     matplotlib.figure.Figure
@@ -584,6 +596,13 @@ def friction_figure(models, v_max_m_s: float = 0.05):
 
 def tracking_comparison_figure(runs, period: int | None = None):
     """Tracking error over one period for several runs: ``(label, SimulationResult)`` pairs.
+
+    Parameters
+    ----------
+    runs : sequence of (str, SimulationResult)
+        Label and run of each line.
+    period : int or None
+        The period drawn, counted from 0 (default: the last).
 
     Returns
     -------
