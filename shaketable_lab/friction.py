@@ -55,6 +55,10 @@ __all__ = ["Friction", "Coulomb", "Viscous", "Stribeck", "NoFriction", "LuGre",
 # The laws, once.  Each is one expression of numpy ufuncs, so it takes scalars or arrays here
 # and compiles unchanged in the simulator's numba kernel (``shaketable_lab._kernel`` wraps these
 # very functions); none calls another, which a compiled function could not do with plain ones.
+# Mutation testing (``make mutation``) leaves them alone: mutmut wraps a mutated function in a
+# Python trampoline that numba cannot compile, which would count as a kill without any test
+# noticing.  They are guarded by tests/test_friction_reference.py (an independent solver).
+# pragma: no mutate start
 
 def sliding_friction_a(velocity_m_s, direction, coulomb_a, static_a, stribeck_velocity_m_s,
                        viscous_a_s_per_m):
@@ -119,6 +123,7 @@ def lugre_friction_a(velocity_m_s, deflection_m, level_a, sigma0_a_per_m, sigma1
             + sigma1_a_s_per_m * (velocity_m_s - sigma0_a_per_m * np.abs(velocity_m_s)
                                   * deflection_m / level_a)
             + sigma2_a_s_per_m * velocity_m_s)
+# pragma: no mutate end
 
 
 @dataclass(frozen=True)

@@ -6,6 +6,14 @@ with :mod:`shaketable_lab.friction`.  The kernel integrates Coulomb and viscous 
 closed form, so positions agree to round-off; Stribeck friction by RK4 sub-steps with the
 zero crossing interpolated, so to the sub-step's truncation error.
 
+These tests guard the code mutation testing cannot reach (the numba kernel and the law functions
+it compiles; see ``[tool.mutmut]`` in pyproject.toml).  Checked by hand on 2026-12-14, each of
+these mutations fails at least one test here: the viscous term's sign in the exact integrator
+(``v_inf = (i - s F_c)/(-b)``), the viscous sign of the stored friction force, the Stribeck
+exponent 2 → 1, the RK4 position update replaced by Euler's (``x += dt v``).  Breakaway at F_c
+instead of F_s in the Stribeck integrator is equivalent: the law itself gives F_s at v = 0, so a
+stage released early decelerates to rest within the first sub-step and never moves.
+
 The cases run at 2 kHz (well above the loop's stability limit of about 120 Hz) for two periods
 of 1 Hz, so each reference solution takes about a second.
 """

@@ -1,0 +1,113 @@
+"""Summarise the last ``mutmut run`` per module: the score ``make mutation`` reports.
+
+Run after ``mutmut run`` (``make mutation`` does both)::
+
+    python tools/mutation_report.py            # print the table
+    python tools/mutation_report.py --readme   # also write it into README.md between the
+                                               # <!-- mutation --> markers, with date and machine
+
+A mutant is *killed* when a test failed (or timed out: the mutation made the code loop) and
+*survived* when every test passed; a mutant no test executes counts as survived.  Mutants
+listed in ``tests/mutation_equivalents.txt`` (one ``name  # reason`` per line) change no
+behaviour and leave the denominator.  Score = killed / (all − equivalent).
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import re
+import subprocess
+import sys
+from collections import Counter, defaultdict
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+EQUIVALENTS = ROOT / "tests" / "mutation_equivalents.txt"
+KILLED = {"killed", "timeout"}
+GOAL = 0.90
+
+
+def results() -> dict:
+    """``{mutant name: status}`` from ``mutmut results --all true``."""
+    out = subprocess.run([str(Path(sys.executable).with_name("mutmut")), "results", "--all", "true"],
+                         cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    found = {}
+    for line in out.splitlines():
+        name, sep, status = line.strip().rpartition(": ")
+        if sep and name:
+            found[name] = status.strip()
+    if not found:
+        raise SystemExit("no mutmut results: run `mutmut run` (or `make mutation`) first")
+    return found
+
+
+def equivalents() -> dict:
+    """``{mutant name: reason}`` of the mutants judged equivalent."""
+    if not EQUIVALENTS.exists():
+        return {}
+    out = {}
+    for line in EQUIVALENTS.read_text().splitlines():
+        name, _, reason = line.partition("#")
+        if name.strip():
+            out[name.strip()] = reason.strip()
+    return out
+
+
+def module_of(name: str) -> str:
+    """``shaketable_lab.friction.xǁFrictionǁforce__mutmut_3`` → ``shaketable_lab.friction``."""
+    return re.split(r"\.x[ǁ_]", name, maxsplit=1)[0]
+
+
+def table(found: dict, equivalent: dict) -> tuple[str, float]:
+    """The Markdown table per module and the overall score."""
+    by_module = defaultdict(Counter)
+    for name, status in found.items():
+        by_module[module_of(name)]["equivalent" if name in equivalent else status] += 1
+    lines = ["| module | mutants | killed | survived | not run by any test | equivalent | score |",
+             "|---|---|---|---|---|---|---|"]
+    total = Counter()
+    for module in sorted(by_module):
+        c = by_module[module]
+        total.update(c)
+        lines.append(_row(module.removeprefix("shaketable_lab."), c))
+    lines.append(_row("**all**", total))
+    return "\n".join(lines), _score(total)
+
+
+def _score(c: Counter) -> float:
+    counted = sum(c.values()) - c["equivalent"]
+    return sum(c[s] for s in KILLED) / counted if counted else float("nan")
+
+
+def _row(label: str, c: Counter) -> str:
+    return (f"| {label} | {sum(c.values())} | {sum(c[s] for s in KILLED)} | {c['survived']} | "
+            f"{c['no tests']} | {c['equivalent']} | {100 * _score(c):.1f} % |")
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--readme", action="store_true", help="write the table into README.md")
+    a = parser.parse_args(argv)
+    found, equivalent = results(), equivalents()
+    text, score = table(found, equivalent)
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from run import machine  # one description of the machine for every measured table
+
+    block = (f"{text}\n\nMeasured {datetime.date.today().isoformat()} on {machine()}; goal "
+             f"≥ {100 * GOAL:.0f} % of the non-equivalent mutants killed "
+             f"({'met' if score >= GOAL else 'NOT met'}).")
+    print(block)
+    if a.readme:
+        readme = ROOT / "README.md"
+        body = readme.read_text()
+        new, n = re.subn(r"(<!-- mutation -->\n).*?(\n<!-- /mutation -->)",
+                         lambda m: m.group(1) + block + m.group(2), body, flags=re.S)
+        if n != 1:
+            raise SystemExit("README.md needs one <!-- mutation --> … <!-- /mutation --> block")
+        readme.write_text(new)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
