@@ -140,7 +140,7 @@ def test_wrong_types_raise_type_error_naming_the_argument(call, name):
 
 
 def test_tune_checks_progress_before_running(monkeypatch):
-    tuning = sys.modules["shaketable_lab.tuning"]
+    tuning = sys.modules["shaketable_lab.tuning.search"]  # where tune_feedforward runs its batches
 
     def never(*a, **k):
         raise AssertionError("a batch ran before the argument check")

@@ -170,7 +170,7 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
     """
     from ..hosidf import (DEFAULT_FLOOR_RATIO, MIN_MOTION_RATIO, HarmonicAnalysis,
                           analyze_harmonics, check_fundamental)
-    from ..tuning import _check_method, hosidf_cost
+    from ..tuning.costs import _check_method, hosidf_cost
 
     m = measurement
     f0_hz = _validate.positive("f0_hz", f0_hz)
