@@ -20,12 +20,25 @@ def test_tuning_recovers_the_coulomb_level(F_c, noise):
         assert on.amplitude[k] < 0.1 * off.amplitude[k]
 
 
-def test_result_holds_the_whole_curve():
+def test_result_holds_the_whole_curve(monkeypatch):
+    import shaketable_lab.tuning.search as search
+
+    simulated = []  # every FF handed to the simulator, batch by batch
+    real = search.simulate_batch
+
+    def spy(ff_gains, **kw):
+        simulated.extend(float(f) for f in ff_gains)
+        return real(ff_gains, **kw)
+
+    monkeypatch.setattr(search, "simulate_batch", spy)
     res = tune_feedforward(ff_max=10.0, coarse_points=11, periods=4, noise_m=1e-5, seed=1)
     assert res.ff_grid[0] == 0.0 and np.all(np.diff(res.ff_grid) > 0)
     assert res.cost.shape == res.ff_grid.shape == (len(res.significant),)
     assert res.cost_uncompensated == res.cost[0] > 0
-    assert res.n_runs == res.ff_grid.size
+    # n_runs counts the runs made: each FF simulated once, and the grid is what was simulated
+    assert len(simulated) == len(set(simulated)) == res.n_runs
+    assert sorted(simulated) == res.ff_grid.tolist()
+    assert res.n_runs > 11  # the refinements ran
     d = res.as_dict()
     assert {"ff_opt", "cost_opt", "cost_uncompensated", "ff_grid", "cost", "band"} <= set(d)
 
