@@ -2,6 +2,9 @@
 
 ``python benchmarks/run.py --readme`` also writes the tables into README.md
 between the ``<!-- benchmark -->`` markers, with the machine they came from.
+``--browser`` adds the lab's latency measured in JupyterLab in headless Chromium
+(``bench_lab_browser.py``, a few minutes; with ``--readme`` it fills the
+``<!-- lab-latency -->`` section).
 """
 
 from __future__ import annotations
@@ -78,7 +81,13 @@ def lab_table(r) -> str:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--readme", action="store_true", help="write the tables into README.md")
+    p.add_argument("--browser", action="store_true",
+                   help="also measure the lab in JupyterLab in headless Chromium (bench_lab_browser.py)")
     a = p.parse_args(argv)
+    if a.browser:
+        import bench_lab_browser
+
+        bench_lab_browser.main(["--readme"] if a.readme else [])
     sim = simulator_table(bench_simulator.run())
     lab = lab_table(bench_lab.run())
     text = f"Measured on {machine()} (shared, medians).\n\n{sim}\n\n{lab}\n"

@@ -1,107 +1,109 @@
-"""End to end in a real client: JupyterLab on localhost, the lab notebook, a slider, a new picture."""
+"""End to end in a real client: JupyterLab on localhost, the lab notebook, MyST, a slider, a new picture.
+
+One JupyterLab session over a copy of chapter 11 checks what a student sees:
+MyST rendered (an exercise, its solution folded away), the live lab drawn,
+a key press on the FF slider giving a new picture, the *Tune FF* result still
+there after the redraw that follows it, and the derivative-filter dropdown
+showing its label.  The latency of each control is measured by
+``benchmarks/bench_lab_browser.py``, not here (no timed tests).
+"""
 
 import os
-import secrets
 import shutil
-import signal
-import subprocess
-import sys
-import time
-import urllib.request
 from pathlib import Path
 
 import pytest
 
-from browser_support import free_port, launched_browser, require
+from browser_support import launched_browser
+from jupyterlab_support import open_notebook, run_all_cells, running_jupyterlab, wait_for_lab_image, wait_until_idle
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
-@pytest.fixture
-def jupyterlab(tmp_path):
-    jupyter = Path(sys.executable).with_name("jupyter")
-    require(jupyter.exists(), "JupyterLab is not installed in this environment (pip install jupyterlab)")
-    shutil.copy(ROOT / "book" / "11_interactive_lab.ipynb", tmp_path / "lab.ipynb")
-    token, port = secrets.token_hex(16), free_port()
-    env = dict(os.environ, JUPYTER_CONFIG_DIR=str(tmp_path / "config"),
-               JUPYTER_RUNTIME_DIR=str(tmp_path / "runtime"))
-    proc = subprocess.Popen(
-        [str(jupyter), "lab", "--no-browser", "--ip=127.0.0.1", f"--port={port}", "--allow-root",
-         f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={tmp_path}",
-         "--LabApp.news_url=", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"],
-        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env, start_new_session=True)
-    base = f"http://127.0.0.1:{port}"
-    try:
-        deadline = time.monotonic() + 90
-        while True:
-            try:
-                with urllib.request.urlopen(f"{base}/api/status?token={token}", timeout=2) as r:
-                    if r.status == 200:
-                        break
-            except OSError:
-                pass
-            if proc.poll() is not None or time.monotonic() > deadline:
-                out = proc.stdout.read().decode(errors="replace") if proc.poll() is not None else ""
-                pytest.fail(f"JupyterLab did not start: {out[-2000:]}")
-            time.sleep(0.5)
-        yield base, token
-    finally:
-        os.killpg(proc.pid, signal.SIGTERM)
-        try:
-            proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
-
-
-def _run_all_cells(page, attempts=4):
-    """Run > Run All Cells, until a cell shows it has started (the command is disabled while
-    the notebook is not yet the active widget, so a click can fall on nothing)."""
-    started = ("() => Array.from(document.querySelectorAll('.jp-InputPrompt'))"
-               ".some(p => /\\[(\\*|\\d+)\\]/.test(p.textContent))")
-    for _ in range(attempts):
-        page.locator(".jp-Cell").first.click()
-        page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
-        page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
-        try:
-            page.wait_for_function(started, timeout=20_000)
-            return
-        except Exception:
-            page.keyboard.press("Escape")
-    raise AssertionError("JupyterLab never started running the cells")
-
-
-def test_lab_notebook_runs_and_a_slider_redraws(jupyterlab):
-    base, token = jupyterlab
-    with launched_browser() as browser:
+@pytest.fixture(scope="module")
+def lab_page(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("jupyterlab")
+    shutil.copy(ROOT / "book" / "11_interactive_lab.ipynb", tmp / "lab.ipynb")
+    with running_jupyterlab(tmp) as (base, token), launched_browser() as browser:
         page = browser.new_page(viewport={"width": 1400, "height": 1000})
-        page.goto(f"{base}/lab/tree/lab.ipynb?token={token}")
-        page.wait_for_selector(".jp-NotebookPanel", timeout=90_000)
-        page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", timeout=90_000)
-        _run_all_cells(page)
-        image = page.locator(".jp-OutputArea-output .widget-image").first
-        try:
-            image.wait_for(timeout=120_000)
-        except Exception as exc:
-            shot = Path(os.environ.get("TMPDIR", "/tmp")) / "shaketable-jupyterlab-failure.png"
-            page.screenshot(path=str(shot), full_page=True)
-            outputs = page.locator(".jp-OutputArea-output").all_inner_texts()
-            raise AssertionError(f"no live widget image after Run All (screenshot {shot}); "
-                                 f"outputs: {outputs[:3]}") from exc
-        page.wait_for_function("() => { const i = document.querySelector('.jp-OutputArea-output .widget-image');"
-                               " return i && i.complete && i.naturalWidth > 0; }", timeout=60_000)
-        # the live explorer is shown, not the static fallback
-        assert page.locator(".jp-OutputArea-output .stl-fallback").count() == 0
-        src_before = image.get_attribute("src")
-        slider = page.locator(".widget-slider", has=page.locator(".widget-label", has_text="FF gain (A)"))
-        readout_before = slider.locator(".widget-readout").inner_text()
-        handle = slider.locator(".noUi-handle")
-        handle.focus()
-        for _ in range(10):
-            handle.press("ArrowRight")
-        page.wait_for_function(
-            "(src) => { const i = document.querySelector('.jp-OutputArea-output .widget-image');"
-            " return i && i.src !== src && i.complete && i.naturalWidth > 0; }",
-            arg=src_before, timeout=60_000)
-        assert slider.locator(".widget-readout").inner_text() != readout_before
-        assert page.locator(".jp-OutputArea-output [data-mime-type='application/vnd.jupyter.stderr']").count() == 0
+        open_notebook(page, base, token, "lab.ipynb")
+        yield page
+
+
+def _shot(page, name):
+    shot = Path(os.environ.get("TMPDIR", "/tmp")) / f"shaketable-jupyterlab-{name}.png"
+    page.screenshot(path=str(shot), full_page=True)
+    return shot
+
+
+def test_myst_renders_exercises_with_their_solutions_folded(lab_page):
+    page = lab_page
+    exercise = page.locator(".jp-MarkdownCell .myst-exercise", has_text="Exercise 1").first
+    exercise.scroll_into_view_if_needed()
+    exercise.wait_for(timeout=30_000)
+    solution = page.locator(".jp-MarkdownCell details", has_text="Solution to Exercise 1").first
+    solution.wait_for(state="attached", timeout=30_000)
+    assert solution.evaluate("(d) => d.open") is False
+    body = solution.locator(":scope > :not(summary)").first
+    assert not body.is_visible()  # the worked solution is folded away
+    # the raw markup is gone
+    cell_text = page.locator(".jp-MarkdownCell", has=exercise).inner_text()
+    assert "```{exercise}" not in cell_text and "{solution}" not in cell_text and ":class: dropdown" not in cell_text
+    admonition = page.locator(".jp-MarkdownCell .myst-admonition", has_text="Learning goals").first
+    admonition.scroll_into_view_if_needed()
+    assert admonition.is_visible()
+
+
+def test_lab_runs_a_slider_redraws_tune_message_stays_and_dropdown_is_labelled(lab_page):
+    page = lab_page
+    run_all_cells(page)
+    try:
+        image = wait_for_lab_image(page)
+        wait_until_idle(page)
+    except Exception as exc:
+        outputs = page.locator(".jp-OutputArea-output").all_inner_texts()
+        raise AssertionError(f"no live widget image after Run All (screenshot {_shot(page, 'run')}); "
+                             f"outputs: {outputs[:3]}") from exc
+    # the live explorer is shown, not the static fallback
+    assert page.locator(".jp-OutputArea-output .stl-fallback").count() == 0
+    live = page.locator(".stl-live").first
+    live.scroll_into_view_if_needed()
+
+    # the dropdown shows a label for "off (paper)" (its value used to be None: blank)
+    select = live.locator(".widget-dropdown select").first
+    assert select.evaluate("(s) => s.selectedIndex") == 0
+    assert select.evaluate("(s) => s.options[s.selectedIndex].textContent.trim()") == "off (paper)"
+
+    # a key press on the FF handle gives a new picture; the handle is named and speaks its unit
+    slider = live.locator(".widget-slider", has=page.locator(".widget-label", has_text="FF gain (A)")).first
+    handle = slider.locator(".noUi-handle")
+    src_before = image.get_attribute("src")
+    handle.focus()
+    for _ in range(4):
+        handle.press("ArrowRight")
+    page.wait_for_function(
+        "(src) => { const i = document.querySelector('.jp-OutputArea-output .widget-image');"
+        " return i && i.src !== src && i.complete && i.naturalWidth > 0; }", arg=src_before, timeout=60_000)
+    page.wait_for_function("(h) => h.getAttribute('aria-label') === 'FF gain'"
+                           " && /^[0-9.]+ A$/.test(h.getAttribute('aria-valuetext') || '')",
+                           arg=handle.element_handle(), timeout=20_000)
+    box = slider.locator("xpath=..").locator(".stl-value-box input").first
+    page.wait_for_function("([h, b]) => parseFloat(h.getAttribute('aria-valuetext')) === parseFloat(b.value)",
+                           arg=[handle.element_handle(), box.element_handle()], timeout=20_000)
+    assert float(box.input_value()) == pytest.approx(0.2)  # four steps of 0.05 A, no 0.20000000000000004
+
+    # Tune FF: the result stays after the delayed redraw that moving the slider causes
+    button = live.locator("button", has_text="Tune FF")
+    before_tune = image.get_attribute("src")
+    button.click()
+    status = live.locator(".widget-html", has_text="FF* =").first
+    status.wait_for(timeout=120_000)
+    page.wait_for_function(
+        "(src) => document.querySelector('.jp-OutputArea-output .widget-image').src !== src",
+        arg=before_tune, timeout=60_000)
+    wait_until_idle(page)
+    page.wait_for_timeout(1500)  # well past the debounce and any redraw it triggers
+    assert "FF* =" in status.inner_text() and "runs" in status.inner_text(), _shot(page, "tune")
+    ff_now = float(box.input_value())
+    assert 1.8 <= ff_now <= 2.2  # the slider moved to FF* (F_c = 2 A)
+    assert page.locator(".jp-OutputArea-output [data-mime-type='application/vnd.jupyter.stderr']").count() == 0

@@ -246,8 +246,10 @@ def test_ff_moves_are_blitted_and_match_a_full_redraw():
     blit = np.asarray(Image.open(io.BytesIO(lab.image.value)))
     full = np.asarray(Image.open(io.BytesIO(lab.figure.png(full=True))))
     assert blit.shape == full.shape and np.array_equal(blit, full)
-    lab.coulomb.value = 3.0  # a new setting redraws everything
+    lab.f0.value = 2.0  # new time axes: everything is redrawn
     assert lab.last_timing["draw"] == "full"
+    lab.ff.value = 1.1
+    assert lab.figure.last_draw == "blit"
 
 
 def test_legends_sit_outside_the_panels_and_text_is_readable():

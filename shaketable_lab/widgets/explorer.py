@@ -43,7 +43,7 @@ function wire(){root.querySelectorAll('.widget-slider').forEach(function(w){
  var label=txt(w.querySelector('.widget-label'));var m=/^(.*?)\s*\(([^)]*)\)\s*$/.exec(label);
  var name=m?m[1]:label,unit=m?m[2]:'';h.setAttribute('aria-label',name);
  function say(){var ro=w.querySelector('.widget-readout');var v=ro&&ro.offsetParent!==null?txt(ro):
-  String(+Number(h.getAttribute('aria-valuenow')).toFixed(4));
+  String(+parseFloat(h.getAttribute('aria-valuetext')||h.getAttribute('aria-valuenow')).toFixed(4));
   var t=(v+' '+unit).trim();if(h.getAttribute('aria-valuetext')!==t)h.setAttribute('aria-valuetext',t);}
  new MutationObserver(say).observe(h,{attributes:true,attributeFilter:['aria-valuenow','aria-valuetext']});
  say();});}
@@ -191,6 +191,9 @@ class LabExplorer:
     static_grid : str or sequence of str
         Name(s) of the precomputed grid(s) shown as the fallback in the HTML book.
     """
+
+    CURVE_DELAY_S = 0.15
+    """Pause between a new setting's first picture and the runs of its J(FF) curve, s."""
 
     def __init__(self, settings: LabSettings | None = None, *, controls: str = "all",
                  debounce_s: float = 0.01, static_grid: str = "lab-friction"):
@@ -379,8 +382,6 @@ class LabExplorer:
             self._sync_model()
             deferred = (schedule_curve and not self.model.has_curve() and self.debounce_s > 0
                         and self._loop() is not None)
-            if self._pending_model:
-                self.figure.reset_limits()
             view = self.model.evaluate(float(self.ff.value), with_curve=not deferred)
         except ValueError as exc:  # the lab says what is wrong instead of raising
             self.notes.value = f"<p style='color:#b00'>{html.escape(str(exc))}</p>"
@@ -400,7 +401,9 @@ class LabExplorer:
             generation = self._generation
             if self._curve_handle is not None:
                 self._curve_handle.cancel()
-            self._curve_handle = self._loop().call_later(0.005, self._finish_curve, generation)
+            # a pause before the curve's runs, so that the new picture is sent, decoded and painted
+            # first: the batch runs on every core, and on a small machine the browser would wait
+            self._curve_handle = self._loop().call_later(self.CURVE_DELAY_S, self._finish_curve, generation)
 
     def _finish_curve(self, generation):
         self._curve_handle = None

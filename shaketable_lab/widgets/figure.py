@@ -4,13 +4,12 @@
   four legends inside the axes (they covered the harmonics at k = 5 and the error).
 * **Readable text**: rendered at 100 dpi, so 10 pt text is about 14 px on screen
   at the image's natural width (it was about 9 px at 72 dpi).
-* **Blitting**: while only the FF gain moves, the axes, ticks, labels, legend and
-  the FF = 0 curves stay as they are; the background is kept as pixels and only
-  the artists of the current FF (its harmonics, the detection threshold, the FF
-  marker, its zoom and error curves) are drawn over it.  The axis limits are
-  *sticky* for a model setting: they only grow, so the picture does not jump while
-  FF moves, and a full redraw happens only when a curve would leave its panel or
-  the setting changes.
+* **Blitting**: the axes, ticks, labels, titles and legend are drawn once and kept
+  as pixels; every update draws only the data artists over them.  Each panel's
+  limits are rounded outward to 1-2-5 steps (decades on the log panel) and kept
+  while the data fit and fill a fair part of them, so moving FF — and most
+  changes of friction, noise, η or the filter — reuse the background; a full
+  redraw happens when a panel's limits must change (f0, periods, a new scale).
 """
 
 from __future__ import annotations
@@ -78,8 +77,12 @@ class LabFigure(ExplorerFigure):
         self.cost_placeholder = self.ax_cost.text(
             0.5, 0.5, "computing J(FF) for the new setting…", transform=self.ax_cost.transAxes,
             ha="center", va="center", fontsize=10, color="#444444", visible=False)
-        zoom_r, zoom_off, zoom_on = self.time.lines["zoom"]
-        self._moving = [h.on_sig, h.on_not, h.threshold, self.cost_marker, zoom_on, self.time.err_on]
+        # every data artist is drawn over the kept background, which holds only the axes, ticks,
+        # labels, titles and the legend: a new setting whose curves fit the same (rounded)
+        # limits is a blit too
+        self._moving = [h.off_sig, h.off_not, h.on_sig, h.on_not, h.threshold, self.cost_line,
+                        self.cost_zero, self.cost_marker, *self.time.lines["zoom"], self.time.err_off,
+                        self.time.err_on, self.cost_placeholder]
         for artist in self._moving:
             artist.set_animated(True)
         self._panels = [h.ax, self.ax_cost, self.time.ax_zoom, self.time.ax_err]
@@ -91,7 +94,7 @@ class LabFigure(ExplorerFigure):
         """``"full"`` or ``"blit"``: how the last :meth:`png` was drawn."""
 
     def reset_limits(self):
-        """Forget the sticky axis limits (call when the model setting changes)."""
+        """Forget the kept axis limits (the next update rounds them anew)."""
         self._limits = {}
 
     # -- data ------------------------------------------------------------------------------
@@ -134,14 +137,9 @@ class LabFigure(ExplorerFigure):
             self.cost_zero.set_data([], [])
             self.alt_text = (f"Lab panels at FF = {ff_gain:.2f} A for a new setting; the cost curve J(FF) "
                              "is still being computed")
-        else:
-            finite = curve[np.isfinite(curve)]
-            top = float(finite.max()) if finite.size and finite.max() > 0 else 1.0
-            self.ax_cost.set_ylim(-0.05 * top, 1.1 * top)
         self.cost_placeholder.set_visible(pending)
         self._apply_sticky_limits()
-        # what the background shows: the FF = 0 run, the curve, the note
-        self._fixed = (None if pending else ff_grid, cost, off, analysis_off, self.note.get_text())
+        self._fixed = (None if pending else ff_grid, cost)
 
     def _apply_sticky_limits(self):
         h, t = self.harmonics, self.time
@@ -149,29 +147,47 @@ class LabFigure(ExplorerFigure):
                   for line in (h.off_sig, h.off_not, h.on_sig, h.on_not)]
         values = np.concatenate([v for v in values if v.size] or [np.array([1e-9])])
         lo, hi = max(float(values.min()), 1e-11), float(values.max())
-        self._grow("harmonics", h.ax, lo, hi, log=True)
+        self._fit("harmonics", h.ax, lo, hi, log=True)
         for key, ax, lines in (("zoom", t.ax_zoom, t.lines["zoom"]), ("error", t.ax_err, (t.err_off, t.err_on))):
             data = np.concatenate([np.asarray(line.get_ydata(), dtype=float) for line in lines])
             if data.size:
-                self._grow(key, ax, float(data.min()), float(data.max()))
+                self._fit(key, ax, float(data.min()), float(data.max()))
+        cost = np.asarray(self.cost_line.get_ydata(), dtype=float)
+        cost = cost[np.isfinite(cost)]
+        top = float(cost.max()) if cost.size and cost.max() > 0 else 1.0
+        self._fit("cost", self.ax_cost, 0.0, top, floor_zero=True)
 
-    def _grow(self, key, ax, lo, hi, log=False):
+    def _fit(self, key, ax, lo, hi, log=False, floor_zero=False):
+        """Keep the panel's limits while the data fit and fill a fair part of them; else round anew.
+
+        Limits are rounded outward to 1-2-5 steps (decades on the log panel), so they stay
+        the same over many FF values and neighbouring settings: the background is reused.
+        """
         lim = self._limits.get(key)
-        if not _inside(lim, lo, hi):
+        if log:
+            fits = _inside(lim, lo, hi) and np.log10(lim[1] / lim[0]) <= np.log10(hi / lo) + 3.0
+        else:
+            fits = _inside(lim, lo, hi) and (hi - lo) >= 0.3 * (lim[1] - lim[0])
+        if not fits:
             if log:
-                new = (lo / 4, hi * 4)
+                lim = (10.0 ** np.floor(np.log10(lo / 2)), 10.0 ** np.ceil(np.log10(hi * 2)))
             else:
-                pad = self._PAD * (hi - lo) + 1e-12
-                new = (lo - pad, hi + pad)
-            lim = _union(lim, *new)
+                span = max(hi - lo, 1e-12 * max(1.0, abs(hi)))
+                raw = span / 4
+                mag = 10.0 ** np.floor(np.log10(raw))
+                step = mag * next(m for m in (1.0, 2.0, 2.5, 5.0, 10.0) if m * mag >= raw)
+                low = np.floor((lo - self._PAD * span) / step) * step
+                high = np.ceil((hi + self._PAD * span) / step) * step
+                if floor_zero:
+                    low = -0.05 * high
+                lim = (float(low), float(high))
             self._limits[key] = lim
         ax.set_ylim(*lim)
 
     # -- pixels ----------------------------------------------------------------------------
     def _key(self):
-        fixed = self._fixed
         axes_state = tuple((ax.get_xlim(), ax.get_ylim()) for ax in self._panels)
-        return (axes_state, fixed[4], tuple(id(x) for x in fixed[:4]), self.cost_placeholder.get_visible())
+        return axes_state, self.note.get_text()
 
     def png(self, *, full: bool = False) -> bytes:
         """The figure as PNG bytes: a blit over the kept background when only FF moved.
@@ -186,22 +202,16 @@ class LabFigure(ExplorerFigure):
 
         canvas = self.fig.canvas if isinstance(self.fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(self.fig)
         key = self._key()
-        fixed = self._fixed
-        same = (self._background is not None and not full and self._background_key is not None
-                and self._background_key[0] == key[0] and self._background_key[1] == key[1]
-                and self._background_key[3] == key[3]
-                and all(a is b for a, b in zip(self._background_objects, fixed[:4])))
         with figure_style():
-            if same:
+            if self._background is not None and not full and self._background_key == key:
                 canvas.restore_region(self._background)
                 self.last_draw = "blit"
             else:
-                canvas.draw()  # everything but the moving artists
+                canvas.draw()  # everything but the data artists
                 if self.fig.get_layout_engine() is not None:
                     self.fig.set_layout_engine("none")  # keep the first layout from now on
                 self._background = canvas.copy_from_bbox(self.fig.bbox)
-                self._background_key = self._key()
-                self._background_objects = fixed[:4]
+                self._background_key = key
                 self.last_draw = "full"
             renderer = canvas.get_renderer()
             for artist in self._moving:
