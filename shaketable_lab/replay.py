@@ -434,7 +434,7 @@ class ReplayResult:
     i_a: np.ndarray
     acceleration_m_s2: np.ndarray
     drive_m: np.ndarray
-    ilc_rms_error_m: tuple
+    ilc_rms_error_m: tuple[float, ...]
     target_spectrum: ResponseSpectrum = field(repr=False)
     achieved_spectrum: ResponseSpectrum = field(repr=False)
 

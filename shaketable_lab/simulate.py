@@ -149,11 +149,11 @@ class LoopSettings:
 
     plant: PlantParameters
     gains: PDGains
-    reference: object
+    reference: SineReference | SampledReference
     fs_hz: float
     n_samples: int
     noise_m: float
-    seed: object
+    seed: int | None
     derivative_cutoff_hz: float | None
     acceleration_ff: bool
     ff_sign: str = "reference"
@@ -253,13 +253,15 @@ class SimulationResult:
         Sample instants, s.
     r : numpy.ndarray
         Reference position, m.
-    x : numpy.ndarray
+    x : numpy.ndarray or None
         True stage position at the sample instants, m.
-    y : numpy.ndarray
+    y : numpy.ndarray or None
         Measured position x + noise, m.
-    i : numpy.ndarray
+    i : numpy.ndarray or None
         Current applied to the plant (PD + FF, after the delay and the
-        current limit, if any), A, held over each sample.
+        current limit, if any), A, held over each sample.  Each of ``x``,
+        ``y``, ``i`` is ``None`` only for a batch member whose signal the
+        batch did not store.
     friction_force : numpy.ndarray or None
         Friction at the sample instants, A (static friction while stuck; for
         LuGre :math:`\\sigma_0 z + \\sigma_1 \\dot z + \\sigma_2 v`);
@@ -275,9 +277,9 @@ class SimulationResult:
 
     t: np.ndarray
     r: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    i: np.ndarray
+    x: np.ndarray | None
+    y: np.ndarray | None
+    i: np.ndarray | None
     friction_force: np.ndarray | None
     ff_gain: float
     friction: Friction
@@ -362,11 +364,11 @@ class BatchResult:
 
     t: np.ndarray
     r: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    i: np.ndarray
+    x: np.ndarray | None
+    y: np.ndarray | None
+    i: np.ndarray | None
     ff_gains: np.ndarray
-    frictions: tuple
+    frictions: tuple[Friction, ...]
     settings: LoopSettings = field(repr=False)
     current_clipped_fraction: np.ndarray | None = None
 
@@ -687,7 +689,7 @@ def _check_friction(friction) -> Friction:
     return friction
 
 
-def _check_store(store) -> tuple:
+def _check_store(store) -> tuple[str, ...]:
     if isinstance(store, str) or not isinstance(store, (tuple, list)):
         raise _validate.ParameterTypeError(
             f"{{0}} must be a tuple or list naming 'x', 'y', 'i', got {type(store).__name__}",
@@ -720,8 +722,9 @@ def _check_ff_gains(ff_gains) -> np.ndarray:
     return gains
 
 
-def _run(settings: LoopSettings, seed, ff_gains: np.ndarray, frictions: Sequence[Friction],
-         store: tuple, stribeck_substeps: int, lugre_substeps: int | None = None):
+def _run(settings: LoopSettings, seed: int | np.random.Generator, ff_gains: np.ndarray,
+         frictions: Sequence[Friction], store: tuple[str, ...], stribeck_substeps: int,
+         lugre_substeps: int | None = None) -> tuple[np.ndarray, np.ndarray, dict]:
     from . import _kernel  # numba is imported here, not with the package
 
     n = settings.n_samples
@@ -770,8 +773,10 @@ def _check_lugre_substeps(value):
 def simulate(*, ff_gain: float = 0.0, friction: Friction | None = None,
              amplitude_m: float = 0.1, f0_hz: float = 1.0, periods: int = 10,
              duration_s: float | None = None, fs_hz: float = 10_000.0, noise_m: float = 0.0,
-             seed=0, derivative_cutoff_hz: float | None = None, acceleration_ff: bool = False,
-             ff_sign: str = "reference", reference=None, plant: PlantParameters | None = None,
+             seed: int | np.random.Generator = 0, derivative_cutoff_hz: float | None = None,
+             acceleration_ff: bool = False, ff_sign: str = "reference",
+             reference: SineReference | SampledReference | None = None,
+             plant: PlantParameters | None = None,
              gains: PDGains | None = None, stribeck_substeps: int = 20,
              table: TablePreset | str | None = None, encoder_resolution_m: float | None = None,
              current_limit_a: float | None = None, delay_samples: int = 0,
@@ -888,9 +893,11 @@ def simulate(*, ff_gain: float = 0.0, friction: Friction | None = None,
 
 def simulate_batch(ff_gains=(0.0,), friction=None, *, amplitude_m: float = 0.1,
                    f0_hz: float = 1.0, periods: int = 10, duration_s: float | None = None,
-                   fs_hz: float = 10_000.0, noise_m: float = 0.0, seed=0,
+                   fs_hz: float = 10_000.0, noise_m: float = 0.0,
+                   seed: int | np.random.Generator = 0,
                    derivative_cutoff_hz: float | None = None, acceleration_ff: bool = False,
-                   ff_sign: str = "reference", reference=None,
+                   ff_sign: str = "reference",
+                   reference: SineReference | SampledReference | None = None,
                    plant: PlantParameters | None = None, gains: PDGains | None = None,
                    stribeck_substeps: int = 20, store=("x", "y", "i"),
                    table: TablePreset | str | None = None,

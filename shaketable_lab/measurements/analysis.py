@@ -10,12 +10,16 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .. import _validate
 from .harmonics import _robust_noise, estimate_frequency, harmonic_least_squares
 from .record import Measurement
+
+if TYPE_CHECKING:  # annotations only (hosidf is imported on use)
+    from ..hosidf import HarmonicAnalysis
 
 __all__ = ["MeasuredAnalysis", "analyze_measurement"]
 
@@ -64,14 +68,14 @@ class MeasuredAnalysis:
         ``{"kind", "message"}`` for each warning.
     """
 
-    analysis: object
+    analysis: HarmonicAnalysis
     measurement: Measurement
     input: str
     output: str
     estimator: str
     method: str
     cost: float
-    in_cost: tuple
+    in_cost: tuple[int, ...]
     f0_estimated_hz: float
     f0_resolution_hz: float
     input_dc: float
@@ -82,7 +86,7 @@ class MeasuredAnalysis:
     t_start_s: float
     samples_used: int
     detrended: bool
-    warnings: tuple
+    warnings: tuple[dict[str, str], ...]
 
     def as_dict(self) -> dict:
         """JSON-ready summary (the keys of ``shaketable-lab analyze --json``)."""

@@ -10,8 +10,12 @@ from __future__ import annotations
 
 import unicodedata
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:  # annotations only
+    from ..io import Record
 
 __all__ = ["Measurement"]
 
@@ -49,7 +53,7 @@ class Measurement:
     """
 
     t_s: np.ndarray
-    columns: dict
+    columns: dict[str, np.ndarray]
     fs_hz: float
     path: str
     format: str = "text"
@@ -58,11 +62,11 @@ class Measurement:
     jitter: float = 0.0
     gaps_filled: int = 0
     duplicates_removed: int = 0
-    units: dict = field(default_factory=dict)
-    notes: tuple = ()
+    units: dict[str, str] = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
 
     @property
-    def names(self) -> list:
+    def names(self) -> list[str]:
         """Signal names in order; position ``n`` (from 1) is ``names[n - 1]``."""
         return list(self.columns)
 
@@ -105,7 +109,7 @@ class Measurement:
         return self.columns[self.resolve(key)]
 
     @property
-    def record(self):
+    def record(self) -> Record:
         """The same samples as an :class:`~shaketable_lab.io.Record` with a ``t`` column."""
         from ..io import Record
 

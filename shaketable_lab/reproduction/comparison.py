@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -22,6 +23,11 @@ from ..simulate import simulate
 from ..theory import process_sensitivity, sign_fourier_coefficients
 from ..tuning import tune_feedforward
 from .paper import PAPER_NOISE_M
+
+if TYPE_CHECKING:  # annotations only
+    from ..hosidf import HarmonicAnalysis
+    from ..simulate import SimulationResult
+    from ..tuning import TuningResult
 
 __all__ = ["harmonic_suppression", "CompensationComparison", "compare_compensation",
            "TrackingErrorPrediction", "predicted_tracking_error", "reversal_lag_window_s",
@@ -59,11 +65,11 @@ class CompensationComparison:
     analysis_uncompensated, analysis_compensated : HarmonicAnalysis
     """
 
-    tuning: object
-    uncompensated: object
-    compensated: object
-    analysis_uncompensated: object
-    analysis_compensated: object
+    tuning: TuningResult
+    uncompensated: SimulationResult
+    compensated: SimulationResult
+    analysis_uncompensated: HarmonicAnalysis
+    analysis_compensated: HarmonicAnalysis
 
     @property
     def suppression(self) -> float:

@@ -279,7 +279,7 @@ class FFOptVersusNoise:
     """
 
     noise_m: np.ndarray
-    seeds: tuple
+    seeds: tuple[int, ...]
     ff_opt: np.ndarray
     ff_sign: str
     coulomb_a: float
