@@ -1,12 +1,12 @@
 """ipywidgets explorers for the lab, alive in JupyterLab and in the static HTML book.
 
-* :mod:`~shaketable_lab.widgets.model` — :class:`LabModel`, the computations
+* ``model`` — :class:`LabModel`, the computations
   behind the sliders (no widgets): the FF = 0 baseline and the J(FF) curve are
   cached per model setting, so moving the FF gain costs one simulation and one
   analysis.
-* :mod:`~shaketable_lab.widgets.figure` — :class:`LabFigure`, the four panels,
+* ``figure`` — ``LabFigure``, the four panels,
   redrawn by blitting while only FF moves.
-* :mod:`~shaketable_lab.widgets.explorer` — :class:`LabExplorer`: sliders with
+* ``explorer`` — :class:`LabExplorer`: sliders with
   text boxes for friction, noise, FF gain, reference frequency and amplitude,
   η, the number of periods and the derivative filter; a button that runs the
   tuning of Fig. 2 and moves the FF slider to FF*; metrics and plain-language
@@ -114,6 +114,8 @@ def _frames(name: str, figure=None):
         note = " · ".join(str(m) for m in view.messages[:1])
         fig.update(view.uncompensated, view.compensated, view.analysis_uncompensated,
                    view.analysis_compensated, view.ff_grid, view.cost_curve, ff, note=note)
+        info = bool(view.messages) and view.messages[0].level == "info"
+        fig.note.set_color("#0b5394" if info else "#b03a00")  # information blue, warnings orange-red
         yield idx, values, view, fig
 
 
