@@ -72,7 +72,8 @@ class SampledReference:
     position_m : array_like
         Reference samples, m, at instants ``k / fs_hz`` (at least 3, finite).
     fs_hz : float
-        Their sample rate, which must equal the simulator's ``fs_hz``.
+        Their sample rate, Hz, which must equal the simulator's ``fs_hz``
+        (another rate is refused, not resampled).
     f0_hz : float or None
         The fundamental frequency, Hz, if the signal is periodic (used for
         period-based metrics and analysis); ``None`` otherwise.
@@ -98,13 +99,36 @@ class SampledReference:
         if self.f0_hz is not None:
             _validate.positive("f0_hz", self.f0_hz)
 
-    def sample(self, n_samples: int, fs_hz: float):
-        """Return ``t, r, dr/dt, d²r/dt²`` for the first ``n_samples`` samples."""
+    def sample(self, n_samples: int, fs_hz: float | None = None):
+        """Return ``t, r, dr/dt, d²r/dt²`` for the first ``n_samples`` samples.
+
+        Parameters
+        ----------
+        n_samples : int
+            How many samples, from the first (at most the reference's length).
+        fs_hz : float or None
+            The rate the caller runs at, Hz; it must be the reference's own
+            ``fs_hz`` (``None``: that rate).  Read at another rate, the samples
+            would stand for another duration and their derivatives would be
+            scaled wrongly, so it is refused rather than resampled.
+
+        Raises
+        ------
+        ValueError
+            For more samples than the reference holds, or another rate.
+        """
+        if fs_hz is not None and fs_hz != self.fs_hz:
+            raise _validate.ParameterError(
+                f"{{0}} = {fs_hz:g} Hz must equal the sampled reference's rate "
+                f"{self.fs_hz:g} Hz (its samples would stand for "
+                f"{self.position_m.size / fs_hz:.6g} s instead of "
+                f"{self.position_m.size / self.fs_hz:.6g} s); resample the reference first",
+                "fs_hz")
         if n_samples > self.position_m.size:
             raise ValueError(f"the reference has only {self.position_m.size} samples, "
                              f"{n_samples} were asked for")
         r = self.position_m[:n_samples]
-        dt = 1.0 / fs_hz
+        dt = 1.0 / self.fs_hz
         rdot = np.gradient(r, dt)
         return np.arange(n_samples) * dt, r, rdot, np.gradient(rdot, dt)
 

@@ -23,6 +23,37 @@ def test_sampled_reference_derivative_is_central_difference():
     np.testing.assert_allclose(rd[1:-1], 0.05 * 2 * np.pi * np.cos(2 * np.pi * t[1:-1]), rtol=0, atol=1e-5)
 
 
+def test_sampled_reference_second_derivative_is_the_central_difference_twice():
+    """Inside the record r'' = (r[k+2] - 2 r[k] + r[k-2]) / (2T)^2; on a sine that is exactly
+    (sin(ωT)/(ωT))^2 times the true -Aω² sin(ωt), within (ωT)^2/3 of it."""
+    fs, A, f0 = 1000.0, 0.05, 1.0
+    T, w = 1.0 / fs, 2 * math.pi * f0
+    t = np.arange(2000) * T
+    r_true = A * np.sin(w * t)
+    _, r, rd, rdd = SampledReference(r_true, fs, f0_hz=f0).sample(2000, fs)
+    stencil = (r[4:] - 2 * r[2:-2] + r[:-4]) / (2 * T) ** 2
+    np.testing.assert_allclose(rdd[2:-2], stencil, rtol=1e-9, atol=1e-12)
+    factor = (math.sin(w * T) / (w * T)) ** 2
+    np.testing.assert_allclose(rdd[2:-2], -factor * A * w * w * np.sin(w * t[2:-2]), rtol=0, atol=1e-9)
+    exact = -A * w * w * np.sin(w * t[2:-2])
+    assert np.max(np.abs(rdd[2:-2] - exact)) <= A * w * w * (w * T) ** 2 / 3
+    np.testing.assert_allclose(rd[1:-1], math.sin(w * T) / (w * T) * A * w * np.cos(w * t[1:-1]),
+                               rtol=0, atol=1e-12)
+
+
+def test_sampled_reference_is_read_at_its_own_rate_only():
+    """15 000 samples at 5 kHz are 3 s; read at 10 kHz they would be 1.5 s with r'' 4x off."""
+    ref = SampledReference(np.sin(2 * np.pi * np.arange(15_000) / 5000.0), 5000.0)
+    for fs in (None, 5000.0):
+        t, _, _, _ = ref.sample(15_000, fs)
+        assert t[-1] == pytest.approx(3.0 - 1 / 5000.0, rel=1e-12)
+    with pytest.raises(ValueError, match=r"^fs_hz = 10000 Hz must equal the sampled reference's "
+                                         r"rate 5000 Hz \(its samples would stand for 1.5 s "
+                                         r"instead of 3 s\)") as info:
+        ref.sample(15_000, 10_000.0)
+    assert info.value.parameters == ("fs_hz",)
+
+
 def test_noise_is_seeded_uniform_and_bounded():
     a = uniform_noise(1e-4, 100_000, seed=7)
     b = uniform_noise(1e-4, 100_000, seed=7)

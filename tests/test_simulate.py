@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from reference_solver import continuous_loop
+from reference_solver import continuous_loop, sampled_loop
 from shaketable_lab import (PAPER_GAINS, Coulomb, NoFriction, SampledReference, Stribeck, Viscous,
                             simulate, simulate_batch)
 from shaketable_lab.control_design import closed_loop_transfer_function, minimum_stable_sample_rate
@@ -71,15 +71,39 @@ def test_generator_seed_is_accepted():
     np.testing.assert_array_equal(a.y, b.y)
 
 
-def test_batch_rows_equal_single_runs():
+def test_batch_rows_match_an_independent_solution_of_their_own_model():
+    """Each row of a mixed, noise-free batch against reference_solver.sampled_loop (no shared code).
+
+    The exact integrator agrees with DOP853 at rtol 1e-11 to round-off (at most 1.9e-16 m
+    here); 1e-12 m leaves three orders of margin and still sees a wrong viscous sign (0.9 and
+    1.5 mm off for the viscous rows) or a row run with another row's gain (0.2 mm).
+    """
+    fs = 2000.0  # the reference steps sample by sample in Python: a low rate keeps it ~1 s a row
+    gains = [2.5, 0.0, 1.0]
+    frictions = [Coulomb(0.5), Viscous(1.0, 3.0), Viscous(2.0, 5.0)]
+    b = simulate_batch(gains, frictions, fs_hz=fs, periods=2)
+    g = PAPER_GAINS
+    for j, (ff, fr) in enumerate(zip(gains, frictions)):
+        F_c, F_s, v_s, visc = fr.kernel_parameters()
+        x_ref, _, _ = sampled_loop(b.t.size, fs=fs, F_c=F_c, F_s=F_s, v_s=v_s, b=visc, FF=ff,
+                                   f0=1.0, A=0.1, K_f=g.K_f, K_P=g.K_P, K_D=g.K_D)
+        assert np.max(np.abs(b.x[j] - x_ref)) < 1e-12, f"row {j}: {fr.describe()}, FF = {ff}"
+
+
+def test_batch_rows_do_not_depend_on_the_batch_they_run_in():
+    """A row's run is the same alone, in another order and beside other models (one noise draw)."""
     gains = [0.0, 1.0, 2.5]
     frictions = [Coulomb(2.0), Viscous(1.0, 3.0), Coulomb(0.5)]
-    b = simulate_batch(gains, frictions, noise_m=2e-5, seed=9, periods=2)
-    for j in range(3):
-        s = simulate(ff_gain=gains[j], friction=frictions[j], noise_m=2e-5, seed=9, periods=2)
-        np.testing.assert_array_equal(b.x[j], s.x)
-        np.testing.assert_array_equal(b.y[j], s.y)
-        np.testing.assert_array_equal(b.i[j], s.i)
+    kw = dict(noise_m=2e-5, seed=9, periods=2)
+    b = simulate_batch(gains, frictions, **kw)
+    other = simulate_batch([3.0, 2.5, 1.0, 0.0], [Stribeck(2.0, 3.0, 5e-3), Coulomb(0.5),
+                                                  Viscous(1.0, 3.0), Coulomb(2.0)], **kw)
+    for j, k in zip(range(3), (3, 2, 1)):
+        s = simulate(ff_gain=gains[j], friction=frictions[j], **kw)
+        for name in ("x", "y", "i"):
+            np.testing.assert_array_equal(getattr(b, name)[j], getattr(s, name))
+            np.testing.assert_array_equal(getattr(other, name)[k], getattr(s, name))
+    assert not np.array_equal(b.x[0], b.x[2])  # the rows do differ
 
 
 def test_batch_store_selection():
@@ -115,7 +139,23 @@ def test_stribeck_and_viscous_run_and_respect_breakaway():
     res = simulate(friction=Stribeck(2.0, 3.0, 5e-3), periods=2)
     moving_from_rest = (res.x[1:] != res.x[:-1]) & (np.r_[True, res.x[1:-1] == res.x[:-2]])
     assert np.all(np.abs(res.i[:-1][moving_from_rest]) > 3.0 - 1e-9)
-    assert simulate(friction=Viscous(2.0, 5.0), periods=2).metrics().rms_error_m > 0
+
+
+@pytest.mark.parametrize("b", [5.0, 20.0])
+def test_viscous_friction_sets_the_error_of_the_linear_loop(b):
+    """Viscous(0, b) makes the loop linear: its error harmonic is that of K_f s^2 + b s against PD.
+
+    E(jω)/R(jω) = (K_f s^2 + b s)/(K_f s^2 + (K_D + b) s + K_P) for the continuous loop; the
+    sampled one lags by about half a sample, ωT/2 = 3.1e-4 rad at 1 Hz and 10 kHz (observed:
+    3.2e-4 relative), so ωT bounds the complex difference.  The wrong viscous sign is off by
+    1.7-2 (the phase of the error swings by more than 100°), no viscous term by more than 1.
+    """
+    res = simulate(friction=Viscous(0.0, b), periods=4)
+    P = res.samples_per_period()
+    E = np.fft.rfft((res.r - res.x)[P:].reshape(-1, P), axis=1)[:, 1].mean() * 2 / P
+    s, g = 2j * np.pi, PAPER_GAINS
+    predicted = -0.1j * (g.K_f * s**2 + b * s) / (g.K_f * s**2 + (g.K_D + b) * s + g.K_P)  # r = A sin
+    assert abs(E / predicted - 1) < 2 * np.pi / res.fs_hz
 
 
 def test_stribeck_substeps_converge():
@@ -131,6 +171,61 @@ def test_sampled_reference():
     a = simulate(reference=ref, fs_hz=fs)
     b = simulate(periods=2)
     assert np.max(np.abs(a.x - b.x)) < 1e-6
+
+
+def test_sampled_sine_with_acceleration_ff_tracks_as_the_analytic_sine():
+    """The sampled reference's r'' feeds K_f r'' as the exact one does (frictionless plant).
+
+    Its second derivative is a central difference of central differences: (sin(ωT)/(ωT))^2
+    times the exact one, relative error (ωT)^2/3 = 1.3e-7 at 1 Hz and 10 kHz, i.e. 5e-7 m/s^2,
+    a current error K_f·5e-7 A that the loop turns into K_f·5e-7/K_P = 6e-11 m (observed
+    5.8e-11 m after the first period, where the one-sided differences at the first samples
+    have died out).  1e-9 m keeps more than an order of margin; without acceleration FF, or with
+    a second derivative that is wrong by a factor or a sample, the error is 0.1-0.4 mm.
+    """
+    fs = 10_000.0
+    t = np.arange(30_000) / fs
+    ref = SampledReference(0.1 * np.sin(2 * np.pi * t), fs, f0_hz=1.0)
+    exact = simulate(friction=NoFriction(), acceleration_ff=True, periods=3)
+    sampled = simulate(friction=NoFriction(), acceleration_ff=True, reference=ref)
+    without = simulate(friction=NoFriction(), reference=ref)
+    P = exact.samples_per_period()
+    assert np.max(np.abs(sampled.x[P:] - exact.x[P:])) < 1e-9
+    m_exact, m_sampled = exact.metrics(), sampled.metrics()
+    assert m_sampled.rms_error_m == pytest.approx(m_exact.rms_error_m, rel=1e-3)
+    assert m_exact.rms_error_m < 1e-6 < 1e-4 < without.metrics().rms_error_m  # the FF matters
+
+
+@pytest.mark.parametrize("fs", [5_000.0, 10_000.0])
+def test_a_sampled_reference_runs_for_its_own_duration(fs):
+    """3 s of samples at fs are 3 s of simulated time: one controller sample per reference sample."""
+    n = int(3 * fs)
+    r = 0.1 * np.sin(2 * np.pi * np.arange(n) / fs)
+    ref = SampledReference(r, fs, f0_hz=1.0)
+    res = simulate(reference=ref, fs_hz=fs)
+    assert res.t.size == res.settings.n_samples == n
+    assert res.t[-1] == pytest.approx(3.0 - 1.0 / fs, rel=1e-12)
+    assert res.summary()["duration_s"] == pytest.approx(3.0, rel=1e-12)
+    np.testing.assert_array_equal(res.r, r)
+    batch = simulate_batch([0.0, 2.0], reference=ref, fs_hz=fs, store=("y",))
+    assert batch.y.shape == (2, n) and batch.t[-1] == res.t[-1]
+    part = simulate(reference=ref, fs_hz=fs, duration_s=2.0)
+    assert part.t.size == int(2 * fs)
+
+
+def test_a_sampled_reference_at_another_rate_is_refused():
+    """A 5 kHz reference at the default 10 kHz would run 3 s of samples in 1.5 s: refused."""
+    from shaketable_lab.tuning import tune_feedforward
+
+    ref = SampledReference(0.1 * np.sin(2 * np.pi * np.arange(15_000) / 5000.0), 5000.0, f0_hz=1.0)
+    for call in (lambda: simulate(reference=ref),
+                 lambda: simulate(reference=ref, fs_hz=5000.0 * (1 + 1e-9)),
+                 lambda: simulate_batch([0.0], reference=ref, fs_hz=10_000.0),
+                 lambda: tune_feedforward(reference=ref, coarse_points=3, refine_levels=0)):
+        with pytest.raises(ValueError, match=r"^fs_hz = .* must equal the sampled reference's "
+                                             r"rate 5000 Hz") as info:
+            call()
+        assert info.value.parameters == ("fs_hz",)
 
 
 def test_summary_keys_and_units():
