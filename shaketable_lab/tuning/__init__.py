@@ -45,7 +45,8 @@ harmonic distortion :math:`\\sqrt{\\sum_{k=2}^K |\\bar Y(k\\omega_0)|^2}/|\\bar 
 
 The search follows the paper's flowchart: start at FF = 0, evaluate J on a
 coarse grid of FF >= 0 with the batch simulator (the same noise realisation
-at every FF), then refine on finer grids around the best point.  J jumps
+at every FF), then refine on finer grids around the best point (or around both
+edges of a zero-cost band, where J leaves zero).  J jumps
 wherever the set of significant harmonics changes, so a smooth scalar
 minimiser is not used.
 

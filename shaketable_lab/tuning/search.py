@@ -350,7 +350,8 @@ def tune_feedforward(*, ff_min: float = 0.0, ff_max: float = 30.0, coarse_points
         Points of the first, uniform grid (>= 3).
     refine_levels : int
         Number of refinements (>= 0); each evaluates ``refine_points`` new
-        points between the neighbours of the best point so far.
+        points between the neighbours of the best point so far, or
+        ``refine_points // 2 + 1`` on each edge of a zero-cost band.
     refine_points : int
         Points per refinement (>= 3).
     method : str
