@@ -84,9 +84,9 @@ def run_memory_bytes(n_samples: float, rows: int = 1, stored: int = 3) -> float:
     Eight bytes per sample for the time, the reference and its two
     derivatives, the noise and the kernel's working copies (9 arrays of
     ``n_samples``), and for each stored signal of each row
-    (``rows · stored`` arrays).  Used to refuse a run beyond
-    :func:`~shaketable_lab._validate.memory_budget_bytes` before anything is
-    allocated.
+    (``rows · stored`` arrays).  Used to refuse a run beyond the memory
+    budget (half of the memory available, or the environment variable
+    ``SHAKETABLE_LAB_MAX_MEMORY``) before anything is allocated.
 
     Parameters
     ----------
