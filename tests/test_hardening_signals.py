@@ -9,11 +9,18 @@ import time
 import pytest
 
 
+def _default_signals():
+    # A process started with SIGINT ignored (a background job, or a test runner that ignores
+    # it, as mutmut's does) rightly keeps ignoring it: give the child the default dispositions.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def start_long_write(tmp_path):
     # 300 periods = 3 million rows: writing them takes seconds, so the signal lands mid-write
     return subprocess.Popen([sys.executable, "-m", "shaketable_lab", "simulate", "--periods",
                              "300", "--csv", "big.csv"], cwd=tmp_path, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, preexec_fn=_default_signals)
 
 
 def wait_for_temporary_file(tmp_path, proc, timeout_s=120.0):
