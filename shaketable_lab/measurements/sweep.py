@@ -45,9 +45,9 @@ class SweepRun:
     file: str
     ff: float
     cost: float
-    significant: tuple
+    significant: tuple[int, ...]
     n_periods: int
-    warnings: tuple
+    warnings: tuple[str, ...]
     tracking_rms_m: float | None = None
     tracking_column: str | None = None
 
@@ -70,11 +70,11 @@ class SweepResult:
         Gains to measure next, narrowing the bracket, A.
     """
 
-    runs: tuple
+    runs: tuple[SweepRun, ...]
     ff_opt: float
-    band: tuple | None
-    bracket: tuple
-    next_ff: tuple
+    band: tuple[float, float] | None
+    bracket: tuple[float, float]
+    next_ff: tuple[float, ...]
 
     def as_dict(self) -> dict:
         """JSON-ready summary (the keys of ``shaketable-lab sweep --json``)."""

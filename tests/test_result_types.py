@@ -16,8 +16,8 @@ import pytest
 import shaketable_lab
 
 PACKAGES = ("tuning", "hosidf", "reproduction")
-MODULES = ("simulate", "replay", "signals", "measurements.analysis", "measurements.record")
-# measurements.sweep is not covered yet (SweepResult.runs and SweepRun.significant are bare tuples)
+MODULES = ("simulate", "replay", "signals", "measurements.analysis", "measurements.record",
+           "measurements.sweep")
 
 
 def _modules():
