@@ -78,6 +78,15 @@ def _slider(page, label):
     return page.locator(".widget-slider", has=page.locator(".widget-label", has_text=label)).first
 
 
+def _value(page, label) -> str:
+    """The value a control shows: its text box (number controls) or its readout (selection sliders)."""
+    slider = _slider(page, label)
+    readout = slider.locator(".widget-readout")
+    if readout.count() and readout.first.is_visible():
+        return readout.first.inner_text().strip()
+    return slider.locator("xpath=..").locator(".stl-value-box input").first.input_value()
+
+
 def _wait_settled(page, press, timeout_s=60.0):
     """Samples of one press: the first image, then (for a new setting) until the J(FF) curve is drawn.
 
@@ -109,15 +118,13 @@ def measure(page, repeats: int = 5, ff_presses: int = 20) -> dict:
                 step = {"friction": 0.1, "noise": 0.005, "amplitude": 0.5, "periods": 1.0}.get(key, 1.0)
                 now = int(round((value - vmin) / step))
                 plan = _plan(now, 0, int(round((vmax - vmin) / step)), repeats)
-            box = _slider(page, label).locator("xpath=..").locator(".stl-value-box input")
-            seen = {box.first.input_value() if box.count() else handle.get_attribute("aria-valuenow")}
+            seen = {_value(page, label)}
             for direction in plan:
                 handle.focus()
                 press = page.evaluate("() => window.__lat.press") + 1
                 handle.press("ArrowRight" if direction > 0 else "ArrowLeft")
                 samples = _wait_settled(page, press)
-                box = _slider(page, label).locator("xpath=..").locator(".stl-value-box input")
-                v = box.first.input_value() if box.count() else handle.get_attribute("aria-valuenow")
+                v = _value(page, label)
                 # FF moves one way only: every press is a new value (noUiSlider rounds aria-valuenow)
                 new = key == "ff" or v not in seen
                 rows.append({"value": v, "new": new, "first_ms": samples[0], "last_ms": samples[-1],

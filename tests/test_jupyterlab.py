@@ -47,7 +47,8 @@ def test_myst_renders_exercises_with_their_solutions_folded(lab_page):
     body = solution.locator(":scope > :not(summary)").first
     assert not body.is_visible()  # the worked solution is folded away
     # the raw markup is gone
-    cell_text = page.locator(".jp-MarkdownCell", has=exercise).inner_text()
+    cell_text = page.locator(".jp-MarkdownCell", has=page.locator(".myst-exercise", has_text="Exercise 1")) \
+        .first.inner_text()
     assert "```{exercise}" not in cell_text and "{solution}" not in cell_text and ":class: dropdown" not in cell_text
     admonition = page.locator(".jp-MarkdownCell .myst-admonition", has_text="Learning goals").first
     admonition.scroll_into_view_if_needed()
@@ -72,7 +73,8 @@ def test_lab_runs_a_slider_redraws_tune_message_stays_and_dropdown_is_labelled(l
     # the dropdown shows a label for "off (paper)" (its value used to be None: blank)
     select = live.locator(".widget-dropdown select").first
     assert select.evaluate("(s) => s.selectedIndex") == 0
-    assert select.evaluate("(s) => s.options[s.selectedIndex].textContent.trim()") == "off (paper)"
+    shown = select.evaluate("(s) => s.options[s.selectedIndex].textContent")
+    assert shown.replace("\xa0", " ").strip() == "off (paper)"  # ipywidgets writes non-breaking spaces
 
     # a key press on the FF handle gives a new picture; the handle is named and speaks its unit
     slider = live.locator(".widget-slider", has=page.locator(".widget-label", has_text="FF gain (A)")).first

@@ -104,8 +104,14 @@ class _NumberControl:
         return f"{v:.{self.decimals}f}".rstrip("0").rstrip(".") if "." in f"{v:.{self.decimals}f}" else f"{v}"
 
     def _from_slider(self, change):
-        if self.text.value != change["new"]:
-            self.text.value = change["new"]
+        value = change["new"]
+        if not self.integer:  # the browser's step arithmetic leaves 10.000000000000002
+            snapped = round(value, 9)
+            if snapped != value:
+                self.slider.value = snapped  # observed again with the clean value
+                return
+        if self.text.value != value:
+            self.text.value = value
 
     def _from_text(self, change):
         typed = change["new"]
@@ -192,7 +198,7 @@ class LabExplorer:
         Name(s) of the precomputed grid(s) shown as the fallback in the HTML book.
     """
 
-    CURVE_DELAY_S = 0.15
+    CURVE_DELAY_S = 0.35
     """Pause between a new setting's first picture and the runs of its J(FF) curve, s."""
 
     def __init__(self, settings: LabSettings | None = None, *, controls: str = "all",
