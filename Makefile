@@ -1,15 +1,17 @@
 # shaketable-lab: two commands for everyone.
 #   make book   build the HTML book into _build/html (creates .venv on first use)
 #   make test   build the book, then run every test (unit, doctests, nbval, browser)
+# Building needs Python and make only (MathJax comes from the pip package sphinx-mathjax-offline);
+# npm is used by `make test` alone, for axe-core, the accessibility checker the browser test runs.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
-ASSETS := book/_offline/.fetched
+AXE    := node_modules/axe-core/axe.min.js
 FRAMES := book/_offline/_lab/.rendered
 LIBSTAMP := _build/.library-stamp
 
-.PHONY: book test lab clean benchmark
+.PHONY: book test lab clean benchmark axe
 
 $(STAMP): requirements.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 10), "Python 3.10+ is needed"'
@@ -20,8 +22,13 @@ $(STAMP): requirements.txt pyproject.toml
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (shaketable-lab)" >/dev/null
 	touch $(STAMP)
 
-$(ASSETS): tools/fetch_offline_assets.py | $(STAMP)
-	$(BIN)/python tools/fetch_offline_assets.py
+# axe-core for the browser test, pinned by package-lock.json. Without npm the accessibility test
+# skips with a message (and fails under CI=true, where .ci/run installs npm).
+$(AXE): package.json package-lock.json
+	@if command -v npm >/dev/null 2>&1; then npm ci --no-audit --no-fund --loglevel=error; \
+	else echo "npm not found: the browser accessibility test (axe-core) will be skipped"; fi
+
+axe: $(AXE)
 
 $(FRAMES): $(shell find shaketable_lab -name "*.py") tools/build_static_lab.py | $(STAMP)
 	$(BIN)/python tools/build_static_lab.py
@@ -32,10 +39,13 @@ $(LIBSTAMP): $(shell find shaketable_lab -name "*.py")
 	rm -rf _build/.jupyter_cache _build/.doctrees _build/jupyter_execute
 	mkdir -p _build && touch $(LIBSTAMP)
 
-book: $(STAMP) $(ASSETS) $(FRAMES) $(LIBSTAMP)
+# tools/book_html.py runs inside the build (a local Sphinx extension, see _config.yml) and applies
+# the accessibility, page-weight and phone fixes to the written pages.
+book: $(STAMP) $(FRAMES) $(LIBSTAMP)
+	rm -rf book/_offline/_mathjax book/_offline/.fetched
 	$(BIN)/jupyter-book build . -W -n --keep-going
 
-test: book
+test: book axe
 	$(BIN)/python -m pytest tests shaketable_lab --nbval-lax book
 
 lab: $(STAMP)

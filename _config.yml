@@ -61,6 +61,10 @@ sphinx:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
     - sphinx_exercise
+  # tools/book_html.py: MathJax from the pip package sphinx-mathjax-offline (no Node.js, no
+  # network), and the accessibility, page-weight and phone fixes applied to the written pages.
+  local_extensions:
+    book_html: tools/
   config:
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true
@@ -73,7 +77,16 @@ sphinx:
       - ["py:(obj|func|meth|attr|mod|data|exc)", "(?!shaketable_lab\\.).*"]
     intersphinx_mapping: {}
     bibtex_reference_style: author_year
-    mathjax_path: "../_mathjax/tex-chtml.js"
+    # mathjax_path and mathjax3_config's loader are set by tools/book_html.py (only the MathJax
+    # components the book uses, from _static/mathjax).
+    templates_path:
+      - book/_templates
+    html_static_path:
+      - book/_static
+    html_css_files:
+      - shaketable.css
+    html_js_files:
+      - shaketable.js
     html_extra_path:
       - book/_offline
     # The HTML book has no kernel: it skips widget views and shows the text/html

@@ -16,4 +16,13 @@ chapters:
   - file: book/13_a_real_table
   - file: book/14_measuring_on_a_real_table
   - file: book/api_reference
+    sections:
+      - file: book/api_reference_model
+      - file: book/api_reference_simulation
+      - file: book/api_reference_analysis
+      - file: book/api_reference_tuning
+      - file: book/api_reference_earthquakes
+      - file: book/api_reference_figures
+      - file: book/api_reference_data
+      - file: book/api_reference_lab
   - file: book/bibliography
