@@ -138,10 +138,10 @@ class LabFigure(ExplorerFigure):
             self.alt_text = (f"Lab panels at FF = {ff_gain:.2f} A for a new setting; the cost curve J(FF) "
                              "is still being computed")
         self.cost_placeholder.set_visible(pending)
-        self._apply_sticky_limits()
+        self._apply_sticky_limits(cost_pending=pending)
         self._fixed = (None if pending else ff_grid, cost)
 
-    def _apply_sticky_limits(self):
+    def _apply_sticky_limits(self, cost_pending=False):
         h, t = self.harmonics, self.time
         values = [np.asarray(line.get_ydata(), dtype=float)
                   for line in (h.off_sig, h.off_not, h.on_sig, h.on_not)]
@@ -152,6 +152,9 @@ class LabFigure(ExplorerFigure):
             data = np.concatenate([np.asarray(line.get_ydata(), dtype=float) for line in lines])
             if data.size:
                 self._fit(key, ax, float(data.min()), float(data.max()))
+        if cost_pending and "cost" in self._limits:  # keep the panel as it was until the curve comes
+            self.ax_cost.set_ylim(*self._limits["cost"])
+            return
         cost = np.asarray(self.cost_line.get_ydata(), dtype=float)
         cost = cost[np.isfinite(cost)]
         top = float(cost.max()) if cost.size and cost.max() > 0 else 1.0
