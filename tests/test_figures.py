@@ -85,6 +85,21 @@ def test_explorer_figure_updates_data_only(runs):
     assert first != second and len(fig.fig.axes[0].lines) == artists
 
 
+def test_explorer_figure_draws_a_stage_that_never_moves(runs):
+    """J = inf where the stage does not move: the cost panel keeps finite limits, leaves a gap,
+    and the alt text names the least finite J."""
+    off, on, a_off, a_on = runs
+    fig = figures.ExplorerFigure()
+    grid = np.linspace(0, 4, 5)
+    fig.update(off, on, a_off, a_on, grid, np.full(5, np.inf), 2.0)
+    assert np.all(np.isfinite(fig.ax_cost.get_ylim()))
+    fig.update(off, on, a_off, a_on, grid, np.array([np.inf, 2e-3, 1e-3, np.inf, np.inf]), 2.0)
+    lo, hi = fig.ax_cost.get_ylim()
+    assert hi == pytest.approx(1.1 * 2e-3) and lo == pytest.approx(-0.05 * 2e-3)
+    assert "FF = 2 A" in fig.alt_text
+    fig.png()
+
+
 def _legend_entries(ax):
     legend = ax.get_legend() or ax.figure.legends[0]
     return legend, legend.legend_handles, [t.get_text() for t in legend.get_texts()]

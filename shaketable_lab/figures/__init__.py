@@ -236,7 +236,8 @@ class ExplorerFigure:
         self.cost_zero.set_data(ff_grid[zero], cost[zero])
         self.cost_marker.set_xdata([ff_gain, ff_gain])
         self.ax_cost.set_xlim(ff_grid.min(), ff_grid.max())
-        top = float(cost.max()) if cost.size and cost.max() > 0 else 1.0
+        finite = cost[np.isfinite(cost)]  # J = inf where the stage does not move: a gap
+        top = float(finite.max()) if finite.size and finite.max() > 0 else 1.0
         self.ax_cost.set_ylim(-0.05 * top, 1.1 * top)
         self.time.update(off, on, zoom_half_width_s=zoom_half_width_s)
         self.note.set_text(self._wrap_note(note))
@@ -247,7 +248,7 @@ class ExplorerFigure:
         _, e_on = _period_error(on)
         text = (f"Lab panels at FF = {q(ff_gain, 'A')}: the harmonics k = 2 to {K} sum to "
                 f"{q(s_off, 'm')} at FF = 0 and {q(s_on, 'm')} now")
-        if cost.size:
+        if np.isfinite(cost).any():
             best = int(np.argmin(cost))
             here = int(np.argmin(np.abs(ff_grid - ff_gain)))
             text += (f"; the cost J is lowest, {num(cost[best])}, at FF = {q(ff_grid[best], 'A')}, and "
