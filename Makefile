@@ -11,7 +11,7 @@ AXE    := node_modules/axe-core/axe.min.js
 FRAMES := book/_offline/_lab/.rendered
 LIBSTAMP := _build/.library-stamp
 
-.PHONY: book test lab clean benchmark axe
+.PHONY: book test lab clean benchmark axe mutation
 
 $(STAMP): requirements.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 10), "Python 3.10+ is needed"'
@@ -53,6 +53,14 @@ lab: $(STAMP)
 
 benchmark: $(STAMP)
 	$(BIN)/python benchmarks/run.py
+
+# Mutation testing, on demand and not in CI (about an hour per thousand mutants on 2 cores):
+# mutmut over the core modules named in pyproject.toml's [tool.mutmut]; the score per module
+# goes into the README. `mutmut browse` shows the survivors; `mutmut run` resumes a stopped run.
+mutation: $(STAMP)
+	$(BIN)/python -m pip install --quiet "mutmut>=3.8,<4"
+	$(BIN)/mutmut run --max-children 2
+	$(BIN)/python tools/mutation_report.py --readme
 
 clean:
 	rm -rf _build book/_offline
