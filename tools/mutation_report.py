@@ -9,7 +9,8 @@ Run after ``mutmut run`` (``make mutation`` does both)::
 A mutant is *killed* when a test failed (or timed out: the mutation made the code loop) and
 *survived* when every test passed; a mutant no test executes counts as survived.  Mutants
 listed in ``tests/mutation_equivalents.txt`` (one ``name  # reason`` per line) change no
-behaviour and leave the denominator.  Score = killed / (all − equivalent).
+behaviour and leave the denominator, as do mutants a stopped run has not checked yet (shown in
+their own column, so a partial run says it is partial).  Score = killed / (checked − equivalent).
 """
 
 from __future__ import annotations
@@ -64,8 +65,9 @@ def table(found: dict, equivalent: dict) -> tuple[str, float]:
     by_module = defaultdict(Counter)
     for name, status in found.items():
         by_module[module_of(name)]["equivalent" if name in equivalent else status] += 1
-    lines = ["| module | mutants | killed | survived | not run by any test | equivalent | score |",
-             "|---|---|---|---|---|---|---|"]
+    lines = ["| module | mutants | not yet checked | killed | survived | not run by any test | "
+             "other (signal, crash) | equivalent | score |",
+             "|---|---|---|---|---|---|---|---|---|"]
     total = Counter()
     for module in sorted(by_module):
         c = by_module[module]
@@ -75,14 +77,19 @@ def table(found: dict, equivalent: dict) -> tuple[str, float]:
     return "\n".join(lines), _score(total)
 
 
+SEEN = KILLED | {"survived", "no tests", "equivalent", "not checked"}
+
+
 def _score(c: Counter) -> float:
-    counted = sum(c.values()) - c["equivalent"]
+    counted = sum(c.values()) - c["equivalent"] - c["not checked"]
     return sum(c[s] for s in KILLED) / counted if counted else float("nan")
 
 
 def _row(label: str, c: Counter) -> str:
-    return (f"| {label} | {sum(c.values())} | {sum(c[s] for s in KILLED)} | {c['survived']} | "
-            f"{c['no tests']} | {c['equivalent']} | {100 * _score(c):.1f} % |")
+    other = sum(v for k, v in c.items() if k not in SEEN)
+    return (f"| {label} | {sum(c.values())} | {c['not checked']} | {sum(c[s] for s in KILLED)} | "
+            f"{c['survived']} | {c['no tests']} | {other} | {c['equivalent']} | "
+            f"{100 * _score(c):.1f} % |")
 
 
 def main(argv=None) -> int:
