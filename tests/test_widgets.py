@@ -352,3 +352,187 @@ def test_static_alt_texts_follow_the_frames():
     axes = STATIC_GRIDS["lab-friction"]["axes"]
     flat = axes[0][3].index(2.0) * len(axes[1][3]) + axes[1][3].index(2.0)
     assert "FF gain 2 A, friction F_c 2 A" in frame_alt_texts("lab-friction")[flat]
+
+
+# -- issue 14: the controls come from one table -----------------------------------------------
+
+def _descendants(widget):
+    yield widget
+    for child in getattr(widget, "children", ()):
+        yield from _descendants(child)
+
+
+def _row(name):
+    from shaketable_lab.widgets.explorer import CONTROLS
+
+    return next(c for c in CONTROLS if c.name == name)
+
+
+def test_the_table_names_every_public_control_with_the_descriptions_the_a11y_script_reads():
+    """The chapter, the tests and the JupyterLab script use these names and labels; the table keeps them."""
+    from shaketable_lab.widgets.explorer import CONTROLS
+
+    lab = LabExplorer(debounce_s=0)
+    shown = {c.name: getattr(lab, c.name).description for c in CONTROLS}
+    assert shown == {"ff": "FF gain (A)", "coulomb": "friction F_c (A)", "noise": "noise ± (mm)",
+                     "f0": "f0 (Hz)", "amplitude": "amplitude (cm)", "eta": "η, Eq. 8",
+                     "periods": "periods N + 1", "filter": "derivative filter"}
+    tree = list(_descendants(lab.widget))
+    for c in CONTROLS:  # every row is on screen, as its slider-and-box pair where it has one
+        box = getattr(lab, f"_{c.name}").box if c.kind == "number" else getattr(lab, c.name)
+        assert any(w is box for w in tree), c.name
+    # the static lab names its axes and units as the live controls do
+    for spec in STATIC_GRIDS.values():
+        for field, label, _unit, _values in spec["axes"]:
+            assert label == next(c for c in CONTROLS if c.field == field).label
+
+
+def test_every_control_shows_its_scale_times_the_setting():
+    from shaketable_lab.widgets.explorer import CONTROLS, FF_FIELD
+
+    s = LabSettings(coulomb_a=1.5, noise_m=2e-5, f0_hz=2.0, amplitude_m=0.05, eta=0.99, periods=6,
+                    derivative_cutoff_hz=200.0)
+    lab = LabExplorer(s, debounce_s=0)
+    for c in CONTROLS:
+        setting = 0.0 if c.field == FF_FIELD else getattr(s, c.field)
+        assert getattr(lab, c.name).value == pytest.approx(c.scale * setting, rel=1e-12), c.name
+    # the same numbers written out by hand: 0.02 mm of noise, a 5 cm amplitude
+    assert (lab.noise.value, lab.amplitude.value, lab.coulomb.value, lab.periods.value) == (0.02, 5.0, 1.5, 6)
+    assert lab._noise.text.value == 0.02 and lab._amplitude.text.value == 5.0
+    assert (lab.f0.value, lab.eta.value, lab.filter.value) == (2.0, 0.99, 200.0)
+    assert lab.model.settings == s  # building the controls changed no setting
+
+
+ROUND_TRIPS = [  # (control, a value typed in its unit, the setting it must give in SI units)
+    ("ff", 2.5, 2.5), ("coulomb", 3.0, 3.0), ("noise", 0.05, 5e-5), ("f0", 2.0, 2.0),
+    ("amplitude", 2.5, 0.025), ("eta", 0.99, 0.99), ("periods", 5, 5), ("filter", 100.0, 100.0),
+]
+
+
+def test_the_round_trips_cover_every_row():
+    from shaketable_lab.widgets.explorer import CONTROLS
+
+    assert sorted(name for name, _, _ in ROUND_TRIPS) == sorted(c.name for c in CONTROLS)
+
+
+@pytest.mark.parametrize("name, shown, si", ROUND_TRIPS)
+def test_each_control_round_trips_to_the_settings(name, shown, si):
+    lab = LabExplorer(debounce_s=0)
+    row = _row(name)
+    assert getattr(lab, name).value != shown  # the value moves
+    getattr(lab, name).value = shown
+    used = lab.last_view.ff_gain if name == "ff" else getattr(lab.model.settings, row.field)
+    assert used == pytest.approx(si, rel=1e-12)
+    fresh = LabModel(lab.model.settings).evaluate(lab.last_view.ff_gain, with_curve=False)
+    drawn = lab.last_view.compensated
+    assert drawn.y is not None and np.array_equal(fresh.compensated.y, drawn.y)  # the run drawn is the new one
+    assert row.shown(used) == pytest.approx(shown, rel=1e-12) and row.setting(shown) == pytest.approx(si)
+    assert lab._read_controls()[row.field] == pytest.approx(si, rel=1e-12)
+
+
+def test_the_off_filter_is_none_in_the_settings_and_zero_on_screen():
+    row = _row("filter")
+    assert row.setting(0.0) is None and row.shown(None) == 0.0
+    with pytest.raises(ValueError, match="coulomb_a cannot be None"):
+        _row("coulomb").shown(None)
+
+
+def test_settings_beyond_the_usual_ranges_widen_them():
+    s = LabSettings(coulomb_a=7.0, noise_m=5e-4, amplitude_m=0.005, periods=30, ff_max=8.0)
+    lab = LabExplorer(s, debounce_s=0)
+    assert (lab.coulomb.max, lab.coulomb.value) == (7.0, 7.0)
+    assert (lab.noise.max, lab.noise.value) == (0.5, 0.5)
+    assert (lab.amplitude.min, lab.amplitude.value, lab.amplitude.max) == (0.5, 0.5, 15.0)
+    assert (lab.periods.max, lab.periods.value) == (30, 30)
+    assert lab.ff.max == 8.0 and LabExplorer(debounce_s=0).ff.max == 6.0  # the FF slider ends at ff_max
+    assert lab.model.settings == s
+
+
+def test_writing_settings_sets_every_control_widens_and_computes_once():
+    from shaketable_lab.widgets.explorer import CONTROLS, FF_FIELD
+
+    lab = LabExplorer(debounce_s=0)
+    calls = []
+    original = lab.update
+    lab.update = lambda: (calls.append(1), original())
+    s = LabSettings(coulomb_a=7.0, noise_m=5e-5, f0_hz=4.0, amplitude_m=0.25, eta=0.9, periods=30,
+                    derivative_cutoff_hz=500.0, seed=11)
+    lab._write_controls(s, ff_gain=1.5)
+    assert calls == [1] and lab.model.settings == s
+    for c in CONTROLS:
+        setting = 1.5 if c.field == FF_FIELD else getattr(s, c.field)
+        assert getattr(lab, c.name).value == pytest.approx(c.scale * setting, rel=1e-12), c.name
+    assert (lab.coulomb.max, lab.amplitude.max, lab.periods.max) == (7.0, 25.0, 30)
+    assert lab.last_view.ff_gain == 1.5 and lab.last_view.uncompensated.settings.amplitude_m == 0.25
+    # a bad setting is refused under its name and leaves every control as it was
+    before = {c.name: getattr(lab, c.name).value for c in CONTROLS}
+    with pytest.raises(ValueError, match="^amplitude_m"):
+        lab._write_controls(LabSettings(amplitude_m=0.0))
+    assert {c.name: getattr(lab, c.name).value for c in CONTROLS} == before and lab.model.settings == s
+
+
+def test_a_new_row_in_the_table_is_a_working_control(monkeypatch):
+    from shaketable_lab.widgets.explorer import CONTROLS, Control
+
+    monkeypatch.setattr(LabExplorer, "CONTROLS", CONTROLS + (
+        Control("seed", "seed", "noise seed", "", lo=0, hi=10_000, step=1, integer=True),))
+    lab = LabExplorer(LabSettings(noise_m=1e-4), debounce_s=0)
+    assert lab.seed.value == 2019 and lab.seed.description == "noise seed"
+    assert any(w is lab._seed.box for w in _descendants(lab.widget))
+    rms_before = lab.last_view.uncompensated.metrics().rms_error_m
+    lab.seed.value = 7
+    assert lab.model.settings.seed == 7 and lab.last_view.uncompensated.settings.seed == 7
+    assert lab.last_view.uncompensated.metrics().rms_error_m != rms_before  # other noise, other run
+    lab._seed.text.value = 20_000  # typed beyond the range: said, not hidden
+    assert lab.seed.value == 10_000 and "outside" in lab._seed.note.value
+
+
+def test_a_row_with_a_scale_replaces_a_control_without_other_code(monkeypatch):
+    """The filter dropdown replaced by a slider in kHz: the conversion is the row's scale alone."""
+    from shaketable_lab.widgets.explorer import CONTROLS, Control
+
+    table = tuple(c for c in CONTROLS if c.name != "filter") + (
+        Control("cutoff", "derivative_cutoff_hz", "filter cutoff", "kHz", scale=1e-3, lo=0.0, hi=1.0,
+                step=0.05, optional=True),)
+    monkeypatch.setattr(LabExplorer, "CONTROLS", table)
+    lab = LabExplorer(LabSettings(derivative_cutoff_hz=500.0), debounce_s=0)
+    assert lab.cutoff.value == 0.5 and lab.cutoff.description == "filter cutoff (kHz)"
+    assert not hasattr(lab, "filter")
+    lab.cutoff.value = 0.2
+    assert lab.model.settings.derivative_cutoff_hz == pytest.approx(200.0)
+    lab.cutoff.value = 0.0
+    assert lab.model.settings.derivative_cutoff_hz is None
+
+
+def test_the_ff_study_shows_the_ff_row_only():
+    lab = LabExplorer(debounce_s=0, controls="ff")
+    tree = list(_descendants(lab.widget))
+    assert any(w is lab._ff.box for w in tree)
+    assert not any(w is lab._coulomb.box or w is lab.f0 or w is lab.filter for w in tree)
+
+
+@pytest.mark.parametrize("change, name", [
+    ({"kind": "knob"}, "kind"), ({"field": "friction"}, "field"), ({"scale": 0.0}, "scale"),
+    ({"scale": float("nan")}, "scale"), ({"hi": 0.0}, "hi"), ({"hi": "friction"}, "hi"), ({"step": 0.0}, "step"),
+    ({"kind": "selection"}, "options"), ({"name": "_x"}, "name"), ({"name": "a b"}, "name"),
+])
+def test_a_bad_row_names_what_is_wrong(change, name):
+    from shaketable_lab.widgets.explorer import Control
+
+    row = dict(name="x", field="seed", label="x", unit="", lo=0.0, hi=1.0, step=0.1)
+    with pytest.raises(ValueError, match=rf"^{name} must"):
+        Control(**{**row, **change})
+
+
+@pytest.mark.parametrize("edit, words", [
+    (lambda t: t + (t[1],), "own name"),
+    (lambda t: t + (type(t[1])("friction2", "coulomb_a", "x", "A", hi=5.0, step=0.1),), "own field"),
+    (lambda t: t[1:], "one 'ff_gain' row"),
+    (lambda t: t + (type(t[1])("update", "seed", "x", "", hi=5.0),), "taken"),
+])
+def test_a_bad_table_is_refused_by_the_explorer(monkeypatch, edit, words):
+    from shaketable_lab.widgets.explorer import CONTROLS
+
+    monkeypatch.setattr(LabExplorer, "CONTROLS", edit(CONTROLS))
+    with pytest.raises(ValueError, match=words):
+        LabExplorer(debounce_s=0)

@@ -33,7 +33,7 @@ import os
 
 import numpy as np
 
-from .explorer import ETA_CHOICES, FILTER_CHOICES, LabExplorer, show_ff_study, show_lab
+from .explorer import CONTROLS, ETA_CHOICES, FILTER_CHOICES, LabExplorer, show_ff_study, show_lab
 from .model import FS_HZ, LabModel, LabNote, LabSettings, LabView, allowed_f0
 
 __all__ = ["LabSettings", "LabModel", "LabView", "LabNote", "LabExplorer", "allowed_f0",
@@ -90,10 +90,10 @@ def _compress_png(data: bytes) -> bytes:
     return out.getvalue()
 
 
-def _format_value(value: float, unit: str) -> str:
-    if unit == "m":
-        return f"{1e3 * value:g} mm"
-    return f"{value:g} {unit}"
+def _format_value(value: float, field: str) -> str:
+    """A grid value (SI) as the live lab's control for ``field`` shows it, with its unit."""
+    row = next(c for c in CONTROLS if c.field == field)
+    return f"{row.shown(value):g} {row.unit}"
 
 
 def _frames(name: str, figure=None):
@@ -121,7 +121,7 @@ def _frames(name: str, figure=None):
 
 def _frame_alt(name: str, idx, fig) -> str:
     axes = STATIC_GRIDS[name]["axes"]
-    shown = ", ".join(f"{a[1]} {_format_value(a[3][i], a[2])}" for a, i in zip(axes, idx))
+    shown = ", ".join(f"{a[1]} {_format_value(a[3][i], a[0])}" for a, i in zip(axes, idx))
     described = getattr(fig, "alt_text", "") or ""
     if described:
         return f"Precomputed lab frame for {shown}. {described}"
@@ -225,7 +225,7 @@ def static_fallback_html(grid: str = "lab-friction", prefix: str = "../_lab/") -
     spec = STATIC_GRIDS[grid]
     uid = f"stl-{grid}"
     axes = spec["axes"]
-    labels = [[_format_value(v, a[2]) for v in a[3]] for a in axes]
+    labels = [[_format_value(v, a[0]) for v in a[3]] for a in axes]
     names = [a[1] for a in axes]
     alts = frame_alt_texts(grid)
     # FF starts at 0 (uncompensated); the other axes at the paper's 2 A where they have it

@@ -6,6 +6,12 @@ the lab says what it used instead, next to the control.  The FF slider only
 re-simulates one run and blits the picture (:class:`~shaketable_lab.widgets.figure.LabFigure`);
 a model slider shows the new runs at once and fills in the J(FF) curve a
 moment later, so no key press waits for the 49-run curve.
+
+The controls are declared once, in the table ``CONTROLS``: each ``Control``
+row names the setting it sets, its label, the unit it shows and the scale from
+the setting's SI value to that unit, and its range.  The explorer builds its
+widgets, reads the settings back and writes settings into them from that table
+alone, so a unit conversion lives in one row and a new row is a new control.
 """
 
 from __future__ import annotations
@@ -16,18 +22,164 @@ import math
 import os
 import time
 import warnings
+from dataclasses import dataclass, fields
 
 import numpy as np
 
 from .model import LabModel, LabSettings, LabView, allowed_f0, format_cost
 
-__all__ = ["ETA_CHOICES", "FILTER_CHOICES", "LabExplorer", "show_lab", "show_ff_study"]
+__all__ = ["CONTROLS", "Control", "ETA_CHOICES", "FF_FIELD", "FILTER_CHOICES", "LabExplorer", "show_lab",
+           "show_ff_study"]
 
 ETA_CHOICES = (0.8, 0.9, 0.95, 0.99, 0.999)
 """Confidence levels offered by the η slider."""
 
 FILTER_CHOICES = (("off (paper)", 0.0), ("500 Hz", 500.0), ("200 Hz", 200.0), ("100 Hz", 100.0))
 """Derivative filter choices of the dropdown, ``(label, cutoff Hz)``; 0 stands for off (None in the model)."""
+
+FF_FIELD = "ff_gain"
+"""The field of the FF control: an argument of :meth:`LabModel.evaluate`, not a :class:`LabSettings` attribute."""
+
+_KINDS = ("number", "selection", "dropdown")
+_SETTING_FIELDS = tuple(f.name for f in fields(LabSettings))
+
+
+@dataclass(frozen=True)
+class Control:
+    """One row of the lab's table of controls: a widget bound to one setting, in the unit it shows.
+
+    The explorer builds, reads and writes its controls from these rows only, so
+    each unit conversion is written once, as ``scale``.
+
+    Parameters
+    ----------
+    name : str
+        The explorer's attribute holding the widget (``lab.<name>``; for a number
+        control the slider, with the slider-and-text-box pair at ``lab._<name>``).
+    field : str
+        The ``LabSettings`` attribute the control sets, or ``"ff_gain"`` for the FF gain.
+    label : str
+        The control's name on screen and for screen readers.
+    unit : str
+        Unit of the shown value ("" for none).
+    scale : float
+        Shown value = ``scale`` × the setting's SI value (1e3 for metres shown in mm).
+    lo, hi : float
+        Usual range of the shown value (number controls); a setting beyond it widens
+        it.  ``hi`` may name a setting in the same SI unit as ``field`` instead (the FF
+        slider ends at ``ff_max``).
+    step : float
+        Step of the shown value (number controls).
+    decimals : int
+        Decimals of the shown value (number controls).
+    integer : bool
+        A whole-number control.
+    kind : {"number", "selection", "dropdown"}
+        A slider with a text box, a selection slider over ``options``, or a dropdown
+        over ``options``.
+    options : tuple
+        Shown values of a selection slider; ``(label, shown value)`` pairs of a dropdown.
+    optional : bool
+        The setting may be None ("off"), shown as 0.
+    continuous : bool
+        Follow a number slider while it is dragged.
+    unit_in_label : bool
+        Write the unit after the label, ``"label (unit)"`` (the form the lab's
+        accessibility script reads the unit from).
+
+    Examples
+    --------
+    >>> noise = Control("noise", "noise_m", "noise ±", "mm", scale=1e3, lo=0.0, hi=0.2, step=0.005)
+    >>> noise.shown(1e-5), noise.setting(0.05), noise.description
+    (0.01, 5e-05, 'noise ± (mm)')
+    """
+
+    name: str
+    field: str
+    label: str
+    unit: str
+    scale: float = 1.0
+    lo: float = 0.0
+    hi: float | str = 1.0
+    step: float = 1.0
+    decimals: int = 2
+    integer: bool = False
+    kind: str = "number"
+    options: tuple = ()
+    optional: bool = False
+    continuous: bool = False
+    unit_in_label: bool = True
+
+    def __post_init__(self):
+        if not (isinstance(self.name, str) and self.name.isidentifier() and not self.name.startswith("_")):
+            raise ValueError(f"name must be a public Python identifier, got {self.name!r}")
+        if self.field != FF_FIELD and self.field not in _SETTING_FIELDS:
+            raise ValueError(f"field must be {FF_FIELD!r} or a LabSettings field "
+                             f"({', '.join(_SETTING_FIELDS)}), got {self.field!r}")
+        if self.kind not in _KINDS:
+            raise ValueError(f"kind must be one of {', '.join(_KINDS)}, got {self.kind!r}")
+        if not (isinstance(self.scale, (int, float)) and math.isfinite(self.scale) and self.scale > 0):
+            raise ValueError(f"scale must be a finite number > 0, got {self.scale!r}")
+        if self.kind == "number":
+            if isinstance(self.hi, str):
+                if self.hi not in _SETTING_FIELDS:
+                    raise ValueError(f"hi must be a number or a LabSettings field, got {self.hi!r}")
+            elif not self.hi > self.lo:
+                raise ValueError(f"hi must exceed lo ({self.lo!r}), got {self.hi!r}")
+            if not self.step > 0:
+                raise ValueError(f"step must be > 0, got {self.step!r}")
+        elif not self.options:
+            raise ValueError(f"options must list the choices of a {self.kind} control ({self.name})")
+
+    @property
+    def description(self) -> str:
+        """The widget's description: ``"label (unit)"``, or the label alone."""
+        return f"{self.label} ({self.unit})" if self.unit and self.unit_in_label else self.label
+
+    def shown(self, setting):
+        """The widget value for a setting's SI value (None, "off", is shown as 0)."""
+        if setting is None:
+            if not self.optional:
+                raise ValueError(f"{self.field} cannot be None (off) in the {self.name} control")
+            return 0.0
+        value = self.scale * setting
+        return int(round(value)) if self.integer else round(float(value), 6)  # no 10.000000000000002
+
+    def setting(self, shown):
+        """The setting's SI value for a widget value (0 is None, "off", for an optional setting)."""
+        if self.optional and not shown:
+            return None
+        if self.integer:
+            return int(round(shown / self.scale))
+        return round(float(shown) / self.scale, 12)
+
+    def bounds(self, shown, values: dict) -> tuple:
+        """The number slider's range for a shown value: the usual range, widened to hold it.
+
+        Parameters
+        ----------
+        shown : float
+            The value to show.
+        values : dict
+            Setting values by field (``hi`` may name one).
+        """
+        hi = self.shown(values[self.hi]) if isinstance(self.hi, str) else self.hi
+        return min(self.lo, shown), max(hi, shown)
+
+
+CONTROLS = (
+    Control("ff", FF_FIELD, "FF gain", "A", lo=0.0, hi="ff_max", step=0.05, continuous=True),
+    Control("coulomb", "coulomb_a", "friction F_c", "A", lo=0.0, hi=5.0, step=0.1, decimals=1),
+    Control("noise", "noise_m", "noise ±", "mm", scale=1e3, lo=0.0, hi=0.2, step=0.005, decimals=3),
+    Control("f0", "f0_hz", "f0", "Hz", kind="selection", options=allowed_f0()),
+    Control("amplitude", "amplitude_m", "amplitude", "cm", scale=100.0, lo=1.0, hi=15.0, step=0.5, decimals=1),
+    Control("eta", "eta", "η, Eq. 8", "", kind="selection", options=ETA_CHOICES),
+    Control("periods", "periods", "periods N + 1", "periods", lo=3, hi=20, step=1, integer=True,
+            unit_in_label=False),
+    Control("filter", "derivative_cutoff_hz", "derivative filter", "Hz", kind="dropdown",
+            options=FILTER_CHOICES, optional=True, unit_in_label=False),
+)
+"""The lab's controls, in the order shown: the FF gain, then the model settings."""
 
 _ICONS = {"info": "ℹ️", "warning": "⚠️"}
 
@@ -74,17 +226,16 @@ def _simulator_state() -> str:
 class _NumberControl:
     """A slider and a text box for one number; out-of-range or off-step typing is explained, not hidden."""
 
-    def __init__(self, w, *, value, lo, hi, step, description, unit, integer=False,
-                 continuous_update=False, decimals=2):
-        self.lo, self.hi, self.step, self.unit = lo, hi, step, unit
-        self.integer, self.decimals = integer, decimals
-        cls = w.IntSlider if integer else w.FloatSlider
-        extra = {} if integer else {"readout_format": f".{decimals}f"}
-        self.slider = cls(value=value, min=lo, max=hi, step=step, description=description,
-                          readout=False, continuous_update=continuous_update,
+    def __init__(self, w, row: Control, *, value, lo, hi):
+        self.lo, self.hi, self.step, self.unit = lo, hi, row.step, row.unit
+        self.integer, self.decimals = row.integer, row.decimals
+        cls = w.IntSlider if row.integer else w.FloatSlider
+        extra = {} if row.integer else {"readout_format": f".{row.decimals}f"}
+        self.slider = cls(value=value, min=lo, max=hi, step=row.step, description=row.description,
+                          readout=False, continuous_update=row.continuous,
                           style={"description_width": "150px"},
                           layout=w.Layout(flex="1 1 auto", min_width="240px", max_width="420px"), **extra)
-        self.text = w.FloatText(value=value, step=step, description="",
+        self.text = w.FloatText(value=value, step=row.step, description="",
                                 layout=w.Layout(width="86px", min_width="86px"))
         self.text.add_class("stl-value-box")
         self.note = w.HTML(value="", layout=w.Layout(display="none"))
@@ -138,6 +289,16 @@ class _NumberControl:
             self.slider.value = used
         if self.text.value != used:
             self.text.value = used
+
+    def set_range(self, lo, hi):
+        """Move the slider's ends (the value is set afterwards by the caller)."""
+        self.lo, self.hi = lo, hi
+        if lo > self.slider.max:
+            self.slider.max = hi
+            self.slider.min = lo
+        else:
+            self.slider.min = lo
+            self.slider.max = hi
 
     @property
     def value(self):
@@ -196,7 +357,17 @@ class LabExplorer:
         a burst of key presses computes once (0: compute at once, as the tests do).
     static_grid : str or sequence of str
         Name(s) of the precomputed grid(s) shown as the fallback in the HTML book.
+
+    Notes
+    -----
+    The controls come from the table ``CONTROLS`` (one row per control: the
+    setting it sets, its label, unit and scale, its range): the explorer builds
+    them, reads the settings from them and writes settings into them from that
+    table alone, so a row added to it is a new control.
     """
+
+    CONTROLS = CONTROLS
+    """The table the controls are built from (a tuple of ``Control`` rows)."""
 
     CURVE_DELAY_S = 0.35
     """Pause between a new setting's first picture and the runs of its J(FF) curve, s."""
@@ -219,29 +390,6 @@ class LabExplorer:
         self.static_grid = grids
         self.debounce_s = _validate.nonnegative("debounce_s", debounce_s)
         s = self.model.settings
-        common = dict(style={"description_width": "150px"},
-                      layout=w.Layout(flex="1 1 auto", min_width="240px", max_width="420px"))
-        self._ff = _NumberControl(w, value=0.0, lo=0.0, hi=s.ff_max, step=0.05, description="FF gain (A)",
-                                  unit="A", continuous_update=True)
-        # a setting beyond a slider's usual range widens the range (never a silent clamp)
-        self._coulomb = _NumberControl(w, value=round(s.coulomb_a, 6), lo=0.0, hi=max(5.0, s.coulomb_a), step=0.1,
-                                       description="friction F_c (A)", unit="A", decimals=1)
-        self._noise = _NumberControl(w, value=round(1e3 * s.noise_m, 6), lo=0.0, hi=max(0.2, 1e3 * s.noise_m),
-                                     step=0.005,
-                                     description="noise ± (mm)", unit="mm", decimals=3)
-        self._amplitude = _NumberControl(w, value=round(100 * s.amplitude_m, 6), lo=min(1.0, 100 * s.amplitude_m),
-                                         hi=max(15.0, 100 * s.amplitude_m), step=0.5,
-                                         description="amplitude (cm)", unit="cm", decimals=1)
-        self._periods = _NumberControl(w, value=s.periods, lo=3, hi=max(20, s.periods), step=1, integer=True,
-                                       description="periods N + 1", unit="periods")
-        self.ff, self.coulomb, self.noise = self._ff.slider, self._coulomb.slider, self._noise.slider
-        self.amplitude, self.periods = self._amplitude.slider, self._periods.slider
-        self.f0 = w.SelectionSlider(options=allowed_f0(), value=s.f0_hz, description="f0 (Hz)",
-                                    continuous_update=False, **common)
-        self.eta = w.SelectionSlider(options=ETA_CHOICES, value=s.eta, description="η, Eq. 8",
-                                     continuous_update=False, **common)
-        self.filter = w.Dropdown(options=FILTER_CHOICES, value=float(s.derivative_cutoff_hz or 0.0),
-                                 description="derivative filter", **common)
         self.tune_button = w.Button(description="Tune FF (Fig. 2)", button_style="primary", icon="search",
                                     tooltip="run the search of Fig. 2 and move the FF slider to FF*")
         self.progress = w.IntProgress(value=0, min=0, max=1, description="tuning",
@@ -263,12 +411,7 @@ class LabExplorer:
         self._curve_handle = None
         self._generation = 0
         self._quiet = False
-        model_controls = [self.coulomb, self.noise, self.f0, self.amplitude, self.eta, self.periods, self.filter]
-        rows = [self._ff.box] + ([self._coulomb.box, self._noise.box, self.f0, self._amplitude.box, self.eta,
-                                  self._periods.box, self.filter] if controls == "all" else [])
-        self.ff.observe(self._on_ff, names="value")
-        for c in model_controls:
-            c.observe(self._on_model, names="value")
+        rows = self._build_controls(w, controls)
         self.tune_button.on_click(self._on_tune)
         a11y = w.HTML(value=_a11y_html(), layout=w.Layout(display="none"))
         self.widget = w.VBox([
@@ -280,6 +423,93 @@ class LabExplorer:
         ], layout=w.Layout(width="100%"))
         self.widget.add_class("stl-live")
         self._first_update()
+
+    def _build_controls(self, w, controls: str) -> list:
+        """Build every row of the table into a widget at ``self.<name>``; the boxes to show."""
+        table = tuple(self.CONTROLS)
+        for attr in ("name", "field"):
+            seen = [getattr(c, attr) for c in table]
+            twice = sorted({v for v in seen if seen.count(v) > 1})
+            if twice:
+                raise ValueError(f"CONTROLS must give each control its own {attr}, got {', '.join(twice)} twice")
+        ff_rows = [c for c in table if c.field == FF_FIELD]
+        if len(ff_rows) != 1 or ff_rows[0].kind != "number":
+            raise ValueError(f"CONTROLS must hold one {FF_FIELD!r} row of kind 'number', got "
+                             f"{[c.kind for c in ff_rows]}")
+        self._table, self._ff_row = table, ff_rows[0]
+        values = self._values(self.model.settings, 0.0)
+        common = dict(style={"description_width": "150px"},
+                      layout=w.Layout(flex="1 1 auto", min_width="240px", max_width="420px"))
+        shown_rows = []
+        for c in table:
+            if hasattr(self, c.name) or hasattr(self, f"_{c.name}"):
+                raise ValueError(f"CONTROLS: the name {c.name!r} is taken by the explorer")
+            value = c.shown(values[c.field])
+            if c.kind == "number":
+                lo, hi = c.bounds(value, values)  # a setting beyond the usual range widens it
+                number = _NumberControl(w, c, value=value, lo=lo, hi=hi)
+                setattr(self, f"_{c.name}", number)
+                widget, box = number.slider, number.box
+            elif c.kind == "selection":
+                widget = box = w.SelectionSlider(options=c.options, value=value, description=c.description,
+                                                 continuous_update=False, **common)
+            else:
+                widget = box = w.Dropdown(options=c.options, value=value, description=c.description, **common)
+            setattr(self, c.name, widget)
+            widget.observe(self._on_ff if c is self._ff_row else self._on_model, names="value")
+            if controls == "all" or c is self._ff_row:
+                shown_rows.append(box)
+        return shown_rows
+
+    @staticmethod
+    def _values(settings: LabSettings, ff_gain: float) -> dict:
+        return {**{name: getattr(settings, name) for name in _SETTING_FIELDS}, FF_FIELD: ff_gain}
+
+    def _read_controls(self) -> dict:
+        """The settings the controls show, by field, in SI units (the FF gain under ``"ff_gain"``)."""
+        return {c.field: c.setting(getattr(self, c.name).value) for c in self._table}
+
+    def _write_controls(self, settings: LabSettings, ff_gain: float | None = None):
+        """Set every control to ``settings`` (and the FF gain) and compute once.
+
+        Parameters
+        ----------
+        settings : LabSettings
+            The new settings; those without a control (``harmonics``, ``seed``, …) are
+            taken too.  A value beyond a slider's usual range widens the range.
+        ff_gain : float or None
+            The FF gain, A (None: leave the FF slider where it is).
+
+        Raises
+        ------
+        ValueError
+            A setting is invalid (named); the controls are left as they were.
+        """
+        if not isinstance(settings, LabSettings):
+            raise TypeError(f"settings must be a LabSettings, got {type(settings).__name__}")
+        self.model.set(**{name: getattr(settings, name) for name in _SETTING_FIELDS})
+        values = self._values(self.model.settings, self._ff_row.setting(self._ff_slider.value)
+                              if ff_gain is None else ff_gain)
+        self._quiet = True
+        try:
+            for c in self._table:
+                value = c.shown(values[c.field])
+                if c.kind == "number":
+                    number = getattr(self, f"_{c.name}")
+                    number.set_range(*c.bounds(value, values))
+                    number.value = value
+                else:
+                    getattr(self, c.name).value = value
+        finally:
+            self._quiet = False
+        self._on_model(None)
+
+    @property
+    def _ff_slider(self):
+        return getattr(self, self._ff_row.name)  # lab.ff with the lab's table
+
+    def _ff_gain(self) -> float:
+        return float(self._ff_row.setting(self._ff_slider.value))
 
     def _first_update(self):
         state = _simulator_state()
@@ -308,6 +538,8 @@ class LabExplorer:
             self._schedule()
 
     def _on_model(self, change):
+        if self._quiet:
+            return  # _write_controls sets every control, then computes once
         self._pending_model = True
         self._generation += 1
         if self.tune_result is not None and "previous setting" not in self.tune_status.value:
@@ -354,7 +586,8 @@ class LabExplorer:
         self.tune_result = result
         self._quiet = True
         try:
-            self._ff.value = min(max(float(result.ff_opt), self.ff.min), self.ff.max)
+            number = getattr(self, f"_{self._ff_row.name}")
+            number.value = min(max(self._ff_row.shown(float(result.ff_opt)), number.lo), number.hi)
         finally:
             self._quiet = False
         self.update()
@@ -366,11 +599,9 @@ class LabExplorer:
 
     # -- computing and drawing ------------------------------------------------------------
     def _sync_model(self):
-        cutoff = float(self.filter.value or 0.0)
-        self.model.set(coulomb_a=float(self.coulomb.value), noise_m=round(float(self.noise.value) * 1e-3, 12),
-                       f0_hz=float(self.f0.value), amplitude_m=round(float(self.amplitude.value) / 100, 12),
-                       eta=float(self.eta.value), periods=int(self.periods.value),
-                       derivative_cutoff_hz=cutoff if cutoff > 0 else None)
+        shown = self._read_controls()
+        shown.pop(FF_FIELD)
+        self.model.set(**shown)
 
     def update(self, schedule_curve: bool = True):
         """Recompute and redraw now (the debounced handlers end here).
@@ -388,7 +619,7 @@ class LabExplorer:
             self._sync_model()
             deferred = (schedule_curve and not self.model.has_curve() and self.debounce_s > 0
                         and self._loop() is not None)
-            view = self.model.evaluate(float(self.ff.value), with_curve=not deferred)
+            view = self.model.evaluate(self._ff_gain(), with_curve=not deferred)
         except ValueError as exc:  # the lab says what is wrong instead of raising
             self.notes.value = f"<p style='color:#b00'>{html.escape(str(exc))}</p>"
             self.busy.value = ""
@@ -417,7 +648,7 @@ class LabExplorer:
             return  # the setting moved on; the next update computes what it needs
         t0 = time.perf_counter()
         try:
-            view = self.model.evaluate(float(self.ff.value))
+            view = self.model.evaluate(self._ff_gain())
         except ValueError as exc:
             self.notes.value = f"<p style='color:#b00'>{html.escape(str(exc))}</p>"
             return
