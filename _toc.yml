@@ -18,9 +18,11 @@ chapters:
   - file: book/api_reference
     sections:
       - file: book/api_reference_model
+      - file: book/api_reference_friction
       - file: book/api_reference_simulation
       - file: book/api_reference_analysis
       - file: book/api_reference_tuning
+      - file: book/api_reference_reproduction
       - file: book/api_reference_earthquakes
       - file: book/api_reference_figures
       - file: book/api_reference_data

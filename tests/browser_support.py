@@ -73,3 +73,65 @@ def served(folder: Path):
 class _QuietHandler(http.server.SimpleHTTPRequestHandler):
     def log_message(self, *args):
         pass
+
+
+AXE_JS = ROOT / "node_modules" / "axe-core" / "axe.min.js"
+WCAG21_AA_TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa"]
+PHONE = {"viewport": {"width": 390, "height": 844}, "is_mobile": True, "has_touch": True,
+         "device_scale_factor": 1}
+
+
+def built_pages() -> list[str]:
+    """Every page of the built book (relative paths), without the theme's and Sphinx's assets."""
+    if not HTML.exists():
+        return []
+    return sorted(p.relative_to(HTML).as_posix() for p in HTML.rglob("*.html")
+                  if not p.relative_to(HTML).parts[0].startswith("_"))
+
+
+def axe_source() -> str:
+    """axe-core's script (npm, pinned by package-lock.json; `make test` runs `npm ci`)."""
+    require(AXE_JS.exists(), "axe-core is not installed (run `npm ci` at the repository root, "
+                             "which `make test` does when npm is there)")
+    return AXE_JS.read_text(encoding="utf-8")
+
+
+def offline_context(browser, *, mode: str = "light", **options):
+    """A browser context that serves only 127.0.0.1 and starts the book in ``mode`` (light/dark)."""
+    from urllib.parse import urlparse
+
+    ctx = browser.new_context(color_scheme=mode, **options)
+    # the theme keeps the reader's choice in localStorage and applies it before the first paint
+    ctx.add_init_script(f"localStorage.setItem('mode', '{mode}'); localStorage.setItem('theme', '{mode}');")
+
+    def route(r):
+        url = r.request.url
+        if url.startswith(("data:", "blob:")) or urlparse(url).hostname == "127.0.0.1":
+            r.continue_()
+        else:
+            r.abort()
+
+    ctx.route("**/*", route)
+    return ctx
+
+
+def wait_until_typeset(page, timeout_ms: int = 120_000):
+    """Return once every equation of ``page`` is typeset and MathJax's start-up has settled
+    (the book's own script marks over-wide equations then); at once on a page without math."""
+    page.wait_for_function("""() => Array.from(document.querySelectorAll('.math'))
+        .every(e => e.querySelector('mjx-container'))""", timeout=timeout_ms)
+    page.evaluate("""async () => {
+        const mj = window.MathJax;
+        if (mj && mj.startup && mj.startup.promise) await mj.startup.promise;
+        await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+    }""")
+
+
+def goto_settled(page, base: str, page_path: str):
+    """Open ``page_path`` of the book; for the root ``index.html`` (a redirect) wait until the
+    page it sends the reader to has loaded."""
+    response = page.goto(f"{base}/{page_path}", wait_until="load")
+    if page_path == "index.html":
+        page.wait_for_url("**/book/index.html")
+        page.wait_for_load_state("load")
+    return response

@@ -1,15 +1,25 @@
-"""The built HTML book in headless Chromium: offline pages, images, typeset math, links, the static lab."""
+"""The built HTML book in headless Chromium: offline pages, images, typeset math, links, the static
+lab; WCAG 2.1 A/AA by axe-core in light and dark mode, the phone layout, page weight, alt texts."""
 
 import re
+import sys
 from pathlib import Path
 from urllib.parse import urlparse
 
 import pytest
 
-from browser_support import HTML, launched_browser, require, served
+from browser_support import (HTML, PHONE, ROOT, WCAG21_AA_TAGS, axe_source, built_pages, goto_settled,
+                             launched_browser, offline_context, require, served, wait_until_typeset)
 
 PAGES = sorted(p.relative_to(HTML).as_posix() for p in (HTML / "book").glob("*.html")) if HTML.exists() else []
+ALL_PAGES = built_pages()  # the chapters, API pages, bibliography, general and module index, search
+CHAPTERS = [p for p in PAGES if re.match(r"book/\d\d_", p)]
 PAGE_BUDGET_BYTES = 4_500_000  # the lab page with every frame it can show
+# What a reader's browser fetches to show a page (first load, nothing cached, 1280 x 800 window,
+# figures below the window not yet fetched): the goal of issue 13 is 1.5 MB per chapter, down from
+# 3.6-4.1 MB. Measured as the decoded bytes the book's files take (the test server sends them
+# uncompressed, as a laptop's file:// copy does); a compressing web server sends about a third.
+FIRST_LOAD_BUDGET_BYTES = 1_500_000
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +44,7 @@ def _open(browser, base, page_path):
     ctx.route("**/*", route)
     page = ctx.new_page()
     page.on("requestfailed", lambda req: failed.append(req.url))
-    response = page.goto(f"{base}/{page_path}", wait_until="load")
+    response = goto_settled(page, base, page_path)
     return ctx, page, response, external, failed
 
 
@@ -44,6 +54,11 @@ def test_every_chapter_is_built():
     for n in ("01_introduction", "06_harmonics_in_noise", "11_interactive_lab",
               "12_replaying_an_earthquake", "api_reference", "bibliography"):
         assert n in names
+    # the API reference is split by floor of the library (one page was 1.5 MB with ~560 equations)
+    api = sorted(n for n in names if n.startswith("api_reference_"))
+    assert len(api) >= 6, api
+    for n in api:
+        assert (HTML / "book" / f"{n}.html").stat().st_size < 600_000, n
 
 
 @pytest.mark.parametrize("page_path", ["index.html"] + PAGES)
@@ -55,6 +70,8 @@ def test_page_loads_offline_with_images_math_and_links(site, page_path):
         # wait for what is checked below (images decoded, every equation typeset) rather than
         # for network idle, which the API page (~560 equations) did not always reach on the
         # shared CI machine; the bound is generous: this checks that the page loads, not its speed
+        # figures load lazily (tools/book_html.py); here every one is asked for at once
+        page.evaluate("() => document.querySelectorAll('img[loading=lazy]').forEach(i => { i.loading = 'eager'; })")
         page.wait_for_function("""() => Array.from(document.images).every(i => i.complete)
             && Array.from(document.querySelectorAll('.math'))
                     .every(e => e.querySelector('mjx-container'))""", timeout=120_000)
@@ -143,3 +160,177 @@ def test_every_frame_is_there_and_the_lab_page_stays_small():
     lab_frames = sum(f.stat().st_size for g in ("lab-friction", "lab-noise")
                      for f in (HTML / "_lab" / g).glob("*.png"))
     assert page + lab_frames <= PAGE_BUDGET_BYTES
+
+
+# --- accessibility, phone layout, weight (issue 13) ----------------------------------------------
+
+@pytest.fixture(scope="module")
+def axe():
+    return axe_source()
+
+
+@pytest.mark.parametrize("mode", ["light", "dark"])
+@pytest.mark.parametrize("page_path", ALL_PAGES)
+def test_axe_finds_no_wcag21_aa_violation(site, axe, page_path, mode):
+    base, browser = site
+    ctx = offline_context(browser, mode=mode)
+    try:
+        page = ctx.new_page()
+        goto_settled(page, base, page_path)
+        wait_until_typeset(page)
+        # the page really is in the mode under test (the theme reads the reader's stored choice)
+        assert page.evaluate("() => document.documentElement.dataset.theme") == mode
+        page.add_script_tag(content=axe)
+        violations = page.evaluate("""async (tags) => {
+            const r = await axe.run(document, {runOnly: {type: 'tag', values: tags}});
+            return r.violations.map(v => v.id + ' (' + v.impact + '): ' +
+                v.nodes.slice(0, 5).map(n => n.target.join(' ')).join(' | '));
+        }""", WCAG21_AA_TAGS)
+        assert violations == [], f"{page_path} ({mode}): " + "; ".join(violations)
+    finally:
+        ctx.close()
+
+
+def test_root_redirect_is_a_labelled_page():
+    require((HTML / "index.html").exists(), "the book is not built (run `make book` first)")
+    text = (HTML / "index.html").read_text(encoding="utf-8")
+    assert re.search(r'<html lang="en"', text)
+    title = re.search(r"<title>([^<]+)</title>", text)
+    assert title and title.group(1).strip()
+    target = re.search(r'http-equiv="Refresh" content="0; url=([^"]+)"', text).group(1)
+    assert (HTML / target).exists()
+    assert f'href="{target}"' in text  # a visible link for a browser that does not follow it
+
+
+_OVERFLOW = """() => {
+    const W = document.documentElement.clientWidth;
+    const scrolls = e => ['auto', 'scroll'].includes(getComputedStyle(e).overflowX);
+    const sticking = [];
+    for (const e of document.querySelectorAll('article.bd-article *, .prev-next-area *')) {
+        const r = e.getBoundingClientRect();
+        if (r.width === 0 || r.right <= W + 1 || e.closest('mjx-assistive-mml')) continue;
+        // inside a box of its own that scrolls and itself fits the screen: the reader can scroll it
+        let a = e.parentElement, held = false;
+        for (; a && a !== document.body; a = a.parentElement) {
+            if (scrolls(a) && a.getBoundingClientRect().right <= W + 1) { held = true; break; }
+        }
+        if (!held) sticking.push(e.tagName.toLowerCase() + '.' + String(e.getAttribute('class') || '')
+                                 .split(' ').slice(0, 2).join('.') + ' to ' + Math.round(r.right) + ' px');
+    }
+    // a box that scrolls must be reachable from the keyboard (WCAG 2.1.1)
+    const unreachable = [];
+    for (const e of document.querySelectorAll('article.bd-article *')) {
+        if (!scrolls(e) || e.scrollWidth <= e.clientWidth + 1) continue;
+        if (e.tabIndex >= 0 || e.querySelector('a[href], button, input, select, textarea, [tabindex]')) continue;
+        unreachable.push(e.tagName.toLowerCase() + '.' + String(e.getAttribute('class') || '').split(' ')[0]);
+    }
+    return {page: document.documentElement.scrollWidth, W, sticking: sticking.slice(0, 10),
+            unreachable: unreachable.slice(0, 10)};
+}"""
+
+
+@pytest.mark.parametrize("page_path", ALL_PAGES)
+def test_no_horizontal_overflow_on_a_390_px_phone(site, page_path):
+    base, browser = site
+    ctx = offline_context(browser, **PHONE)
+    try:
+        page = ctx.new_page()
+        goto_settled(page, base, page_path)
+        wait_until_typeset(page)
+        r = page.evaluate(_OVERFLOW)
+        assert r["page"] <= r["W"], f"{page_path}: the page is {r['page']} px wide on a {r['W']} px screen"
+        assert r["sticking"] == [], f"{page_path}: cut off at {r['W']} px: {r['sticking']}"
+        assert r["unreachable"] == [], f"{page_path}: scroll boxes without a keyboard stop: {r['unreachable']}"
+    finally:
+        ctx.close()
+
+
+@pytest.mark.parametrize("page_path", ALL_PAGES)
+def test_first_load_stays_within_the_page_weight_budget(site, page_path):
+    base, browser = site
+    ctx = offline_context(browser, viewport={"width": 1280, "height": 800})
+    try:
+        page = ctx.new_page()
+        fetched = {}
+        page.on("requestfinished", lambda req: fetched.__setitem__(req.url, req.sizes()["responseBodySize"]))
+        goto_settled(page, base, page_path)
+        wait_until_typeset(page)
+        page.wait_for_load_state("networkidle")
+        total = sum(fetched.values())
+        biggest = sorted(fetched.items(), key=lambda kv: -kv[1])[:5]
+        assert total <= FIRST_LOAD_BUDGET_BYTES, (
+            f"{page_path}: {total / 1e6:.2f} MB on first load; biggest: "
+            + ", ".join(f"{urlparse(u).path.rsplit('/', 1)[-1]} {n / 1e3:.0f} kB" for u, n in biggest))
+        # the 1.5 MB icon script is gone, and MathJax comes only where there is an equation
+        assert not any("fontawesome.js" in u for u in fetched)
+        if page.locator(".math").count() == 0:
+            assert not any("/_static/mathjax/" in u for u in fetched), f"{page_path} loads MathJax without math"
+    finally:
+        ctx.close()
+
+
+_PATH_OR_HASH = re.compile(r"(\.(png|jpe?g|svg|gif|webp)\b)|[0-9a-f]{16,}|^(\.\./|/|_images)", re.I)
+
+
+@pytest.mark.parametrize("page_path", CHAPTERS)
+def test_every_figure_has_a_real_alt_text(page_path):
+    """WCAG 1.1.1: a sentence saying what the figure shows, not its file name or hash, not empty."""
+    text = (HTML / page_path).read_text(encoding="utf-8")
+    article = text[text.find("<article"):text.find("</article>")]
+    bad = []
+    for tag in re.findall(r"<img\b[^>]*>", article):
+        alt = re.search(r'\balt="([^"]*)"', tag) or re.search(r"\balt='([^']*)'", tag)
+        alt = alt.group(1).strip() if alt else ""
+        if len(alt.split()) < 4 or _PATH_OR_HASH.search(alt):
+            bad.append(alt or "(no alt)")
+    assert bad == [], f"{page_path}: {len(bad)} figure(s) without a real alt text: {bad[:5]}"
+
+
+@pytest.mark.parametrize("page_path", CHAPTERS)
+def test_figures_open_full_size_with_a_tap(page_path):
+    text = (HTML / page_path).read_text(encoding="utf-8")
+    links = re.findall(r'<a class="stl-figure-link" href="([^"]+)"[^>]*><img\b[^>]*\bsrc="([^"]+)"', text)
+    figures = re.findall(r'<img\b[^>]*\bsrc="(?:\.\./)*_images/', text)
+    assert len(links) == len(figures)
+    for href, src in links:
+        assert href == src and (HTML / "book" / href).resolve().is_file()
+
+
+def test_dark_mode_shows_figures_as_drawn(site):
+    base, browser = site
+    ctx = offline_context(browser, mode="dark")
+    try:
+        page = ctx.new_page()
+        page.goto(f"{base}/book/03_pd_design.html", wait_until="load")
+        filters = page.evaluate("() => Array.from(document.querySelectorAll('article img'))"
+                                ".map(i => getComputedStyle(i).filter)")
+        assert filters and set(filters) == {"none"}
+    finally:
+        ctx.close()
+
+
+def test_the_html_fixes_are_idempotent(tmp_path):
+    """A page the build already fixed comes out of the fixes unchanged (incremental builds)."""
+    require(bool(CHAPTERS), "the book is not built (run `make book` first)")
+    sys.path.insert(0, str(ROOT / "tools"))
+    import book_html
+
+    for rel in (CHAPTERS[0], "book/bibliography.html", "search.html"):
+        page = HTML / rel
+        text = page.read_text(encoding="utf-8")
+        assert book_html.fix_page(text, page, search_page=rel == "search.html", images=HTML / "_images") == text
+    css = (HTML / "_static" / "styles" / "pydata-sphinx-theme.css").read_text(encoding="utf-8")
+    assert css.startswith('@charset "UTF-8";') and book_html._SLIM_MARK in css[:500]
+
+
+def test_css_purge_keeps_every_rule_that_can_match():
+    sys.path.insert(0, str(ROOT / "tools"))
+    from book_html import purge_css
+
+    css = ('@charset "UTF-8";.a{color:red}.gone{color:red}.a .gone,.b{x:1}'
+           'p:not(.gone){y:2}@media (min-width:1px){.gone{z:3}.a:hover{z:4}}'
+           '@font-face{font-family:X}.bs-tooltip-top{w:5}[data-x=".gone"]{v:6}')
+    out = purge_css(css, {"a", "b"})
+    assert out == ('@charset "UTF-8";.a{color:red}.a .gone,.b{x:1}p:not(.gone){y:2}'
+                   '@media (min-width:1px){.a:hover{z:4}}@font-face{font-family:X}'
+                   '.bs-tooltip-top{w:5}[data-x=".gone"]{v:6}')

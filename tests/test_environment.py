@@ -61,3 +61,32 @@ def test_jupyter_book_is_pinned_to_1x():
 def test_every_dependency_has_a_compatible_range():
     for name, spec in _requirements().items():
         assert ">=" in spec, f"{name} has no lower bound"
+
+
+def test_axe_core_is_pinned_for_the_browser_test():
+    import json
+
+    package = json.loads((ROOT / "package.json").read_text())
+    lock = json.loads((ROOT / "package-lock.json").read_text())
+    pinned = package["devDependencies"]["axe-core"]
+    assert re.fullmatch(r"\d+\.\d+\.\d+", pinned), "axe-core is pinned to one version"
+    assert lock["packages"]["node_modules/axe-core"]["version"] == pinned
+    assert lock["packages"][""]["devDependencies"] == package["devDependencies"]
+    # axe-core is the only JavaScript package: nothing the book itself needs comes from npm
+    assert set(package.get("dependencies", {})) | set(package["devDependencies"]) == {"axe-core"}
+
+
+def test_building_the_book_needs_no_node():
+    import shutil
+    import subprocess
+
+    make = shutil.which("make")
+    if make is None:
+        pytest.skip("make is not installed")
+    # -n: print what would run, run nothing; -B: as if every target were out of date
+    book = subprocess.run([make, "-n", "-B", "book"], cwd=ROOT, capture_output=True, text=True, check=True)
+    assert "jupyter-book build" in book.stdout
+    assert not re.search(r"\b(npm|npx|node)\b", book.stdout), book.stdout
+    assert "sphinx-mathjax-offline" in _requirements()
+    axe = subprocess.run([make, "-n", "-B", "axe"], cwd=ROOT, capture_output=True, text=True, check=True)
+    assert "npm ci" in axe.stdout

@@ -22,6 +22,8 @@ components the book uses; at ``build-finished`` it rewrites the written pages:
   fontTools, which matplotlib already depends on);
 - sphinxcontrib-bibtex's bibliography uses ``role="listitem"`` inside its ``role="list"``
   (``doc-biblioentry`` is deprecated in ARIA 1.2, and the list had no items);
+- the navigation's fold-out buttons (``<summary>`` of a page with sub-pages, an icon only) get
+  a name, "Show the pages under ...", for screen readers (axe ``summary-name``);
 - the root ``index.html`` redirect gets a language, a title and a visible link.
 
 Every rewrite is idempotent (a page rewritten twice is unchanged the second time), so an
@@ -62,6 +64,9 @@ _MATHJAX_JS = re.compile(r'[ \t]*<script [^>]*src="[^"]*_static/mathjax/[^"]*"><
 _HAS_MATH = re.compile(r'class="[^"]*\bmath\b')
 _NOTEBOOK_IMG = re.compile(r'<img (?P<attrs>[^>]*\bsrc="(?P<src>(?:\.\./)*_images/[^"]+)"[^>]*?)\s*/?>')
 _BIBENTRY = 'role="doc-biblioentry"'
+_NAV_SUMMARY = re.compile(r'(<a class="[^"]*\breference internal\b[^"]*" href="[^"]*">(?P<title>[^<]*)</a>'
+                          r'<details[^>]*>)'
+                          r'<summary>(?!<span class="visually-hidden">)')
 _WIDGET_STATE = re.compile(r'[ \t]*<script type="application/vnd\.jupyter\.widget-state\+json">.*?</script>\n?', re.S)
 _WIDGET_MANAGER = re.compile(r'<script[^>]*src="[^"]*(?:html-manager|embed-amd|jupyter-widgets)[^"]*"')
 _DESIGN_ASSETS = re.compile(r'[ \t]*(?:<link [^>]*href="[^"]*_static/sphinx-design\.min\.css[^"]*" />'
@@ -142,6 +147,8 @@ def fix_page(text: str, page: Path, *, search_page: bool = False, images: Path |
         text = _MATHJAX_CONFIG.sub("", text)
         text = _MATHJAX_JS.sub("", text)
     text = text.replace(_BIBENTRY, 'role="listitem"')
+    text = _NAV_SUMMARY.sub(lambda m: f'{m.group(1)}<summary><span class="visually-hidden">Show the pages '
+                                      f'under {m.group("title")}</span>', text)
     return _link_figures(text, page)
 
 
