@@ -7,6 +7,7 @@ import pytest
 
 from shaketable_lab.widgets import (FRAME_BUDGET, STATIC_GRIDS, LabExplorer, LabModel, LabSettings,
                                     allowed_f0, frame_alt_texts, render_static_frames, static_fallback_html)
+from shaketable_lab.widgets.explorer import CONTROLS, FF_FIELD, Control
 
 
 @pytest.fixture(scope="module")
@@ -363,15 +364,11 @@ def _descendants(widget):
 
 
 def _row(name):
-    from shaketable_lab.widgets.explorer import CONTROLS
-
     return next(c for c in CONTROLS if c.name == name)
 
 
 def test_the_table_names_every_public_control_with_the_descriptions_the_a11y_script_reads():
     """The chapter, the tests and the JupyterLab script use these names and labels; the table keeps them."""
-    from shaketable_lab.widgets.explorer import CONTROLS
-
     lab = LabExplorer(debounce_s=0)
     shown = {c.name: getattr(lab, c.name).description for c in CONTROLS}
     assert shown == {"ff": "FF gain (A)", "coulomb": "friction F_c (A)", "noise": "noise ± (mm)",
@@ -388,8 +385,6 @@ def test_the_table_names_every_public_control_with_the_descriptions_the_a11y_scr
 
 
 def test_every_control_shows_its_scale_times_the_setting():
-    from shaketable_lab.widgets.explorer import CONTROLS, FF_FIELD
-
     s = LabSettings(coulomb_a=1.5, noise_m=2e-5, f0_hz=2.0, amplitude_m=0.05, eta=0.99, periods=6,
                     derivative_cutoff_hz=200.0)
     lab = LabExplorer(s, debounce_s=0)
@@ -410,8 +405,6 @@ ROUND_TRIPS = [  # (control, a value typed in its unit, the setting it must give
 
 
 def test_the_round_trips_cover_every_row():
-    from shaketable_lab.widgets.explorer import CONTROLS
-
     assert sorted(name for name, _, _ in ROUND_TRIPS) == sorted(c.name for c in CONTROLS)
 
 
@@ -449,8 +442,6 @@ def test_settings_beyond_the_usual_ranges_widen_them():
 
 
 def test_writing_settings_sets_every_control_widens_and_computes_once():
-    from shaketable_lab.widgets.explorer import CONTROLS, FF_FIELD
-
     lab = LabExplorer(debounce_s=0)
     calls = []
     original = lab.update
@@ -472,8 +463,6 @@ def test_writing_settings_sets_every_control_widens_and_computes_once():
 
 
 def test_a_new_row_in_the_table_is_a_working_control(monkeypatch):
-    from shaketable_lab.widgets.explorer import CONTROLS, Control
-
     monkeypatch.setattr(LabExplorer, "CONTROLS", CONTROLS + (
         Control("seed", "seed", "noise seed", "", lo=0, hi=10_000, step=1, integer=True),))
     lab = LabExplorer(LabSettings(noise_m=1e-4), debounce_s=0)
@@ -489,8 +478,6 @@ def test_a_new_row_in_the_table_is_a_working_control(monkeypatch):
 
 def test_a_row_with_a_scale_replaces_a_control_without_other_code(monkeypatch):
     """The filter dropdown replaced by a slider in kHz: the conversion is the row's scale alone."""
-    from shaketable_lab.widgets.explorer import CONTROLS, Control
-
     table = tuple(c for c in CONTROLS if c.name != "filter") + (
         Control("cutoff", "derivative_cutoff_hz", "filter cutoff", "kHz", scale=1e-3, lo=0.0, hi=1.0,
                 step=0.05, optional=True),)
@@ -517,8 +504,6 @@ def test_the_ff_study_shows_the_ff_row_only():
     ({"kind": "selection"}, "options"), ({"name": "_x"}, "name"), ({"name": "a b"}, "name"),
 ])
 def test_a_bad_row_names_what_is_wrong(change, name):
-    from shaketable_lab.widgets.explorer import Control
-
     row = dict(name="x", field="seed", label="x", unit="", lo=0.0, hi=1.0, step=0.1)
     with pytest.raises(ValueError, match=rf"^{name} must"):
         Control(**{**row, **change})
@@ -526,13 +511,11 @@ def test_a_bad_row_names_what_is_wrong(change, name):
 
 @pytest.mark.parametrize("edit, words", [
     (lambda t: t + (t[1],), "own name"),
-    (lambda t: t + (type(t[1])("friction2", "coulomb_a", "x", "A", hi=5.0, step=0.1),), "own field"),
+    (lambda t: t + (Control("friction2", "coulomb_a", "x", "A", hi=5.0, step=0.1),), "own field"),
     (lambda t: t[1:], "one 'ff_gain' row"),
-    (lambda t: t + (type(t[1])("update", "seed", "x", "", hi=5.0),), "taken"),
+    (lambda t: t + (Control("update", "seed", "x", "", hi=5.0),), "taken"),
 ])
 def test_a_bad_table_is_refused_by_the_explorer(monkeypatch, edit, words):
-    from shaketable_lab.widgets.explorer import CONTROLS
-
     monkeypatch.setattr(LabExplorer, "CONTROLS", edit(CONTROLS))
     with pytest.raises(ValueError, match=words):
         LabExplorer(debounce_s=0)

@@ -367,7 +367,10 @@ class LabExplorer:
     """
 
     CONTROLS = CONTROLS
-    """The table the controls are built from (a tuple of ``Control`` rows)."""
+    """The table the controls are built from (a tuple of ``Control`` rows; a subclass may extend it).
+
+    :meta hide-value:
+    """
 
     CURVE_DELAY_S = 0.35
     """Pause between a new setting's first picture and the runs of its J(FF) curve, s."""
