@@ -132,3 +132,32 @@ def test_a_path_that_is_not_a_file_is_named(tmp_path):
         read_measurement(fifo)
     with pytest.raises(ValueError, match="no such file"):
         read_measurement(tmp_path / "missing.csv")
+
+
+@pytest.mark.parametrize("raw, what", [
+    (b"t,r,y\r0,0,0\r0.001,1,1\r0.002,2,2\r", "CR-only line ends"),
+    (bytes(range(256)) * 20, "binary data"),
+    (b"t,r,y\n0,0\x00,0\n0.001,1,1\n", "a NUL inside a line"),
+])
+def test_files_that_are_not_text_exports_are_refused_in_one_sentence(tmp_path, raw, what):
+    path = tmp_path / "odd.csv"
+    path.write_bytes(raw)
+    with pytest.raises(ValueError, match=str(path)) as info:
+        read_measurement(path)
+    assert "\n" not in str(info.value), what
+
+
+def test_too_many_columns_are_refused_before_parsing(tmp_path):
+    path = tmp_path / "wide.csv"
+    n = reading.MAX_COLUMNS + 1
+    path.write_text(",".join(["t"] + [f"c{j}" for j in range(n)]) + "\n"
+                    + "\n".join(",".join([str(k / 1000)] + ["0"] * n) for k in range(5)) + "\n")
+    with pytest.raises(ValueError, match=rf"{n + 1} columns; at most {reading.MAX_COLUMNS}"):
+        read_measurement(path)
+
+
+def test_an_infinite_value_is_named_plainly(tmp_path):
+    path = _write(tmp_path / "inf.csv", "t,y\n0,1\n0.001,inf\n0.002,3\n")
+    with pytest.raises(ValueError, match=r"line 3, column 'y': inf;") as info:
+        read_measurement(path)
+    assert "np.float64" not in str(info.value)

@@ -19,7 +19,7 @@ from .. import _validate
 from .record import Measurement, _invisible
 from .timing import regularize
 
-__all__ = ["TIME_UNITS", "read_measurement"]
+__all__ = ["TIME_UNITS", "MAX_COLUMNS", "read_measurement"]
 
 TIME_UNITS = {"s": 1.0, "sec": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6, "μs": 1e-6}
 """Time units accepted in a header or by ``time_unit``, with their factor to seconds."""
@@ -158,7 +158,12 @@ def _split_header(line: str, sep: str) -> list:
         except ValueError:
             fields = line.split()
     else:
-        fields = next(csv.reader([line], delimiter=sep, quotechar='"'))
+        try:
+            fields = next(csv.reader([line], delimiter=sep, quotechar='"'))
+        except csv.Error as exc:  # a stray carriage return or NUL: not a text export
+            raise ValueError(f"cannot be read as a separated text file ({exc}); old Mac line "
+                             "endings (CR only) or binary data are not supported: re-save it "
+                             "with LF or CRLF line ends") from None
     return [f.strip().strip('"').strip("'").strip() for f in fields]
 
 
@@ -185,6 +190,9 @@ def _is_number(text: str, decimal: str) -> bool:
 
 
 _HEAD_BYTES = 1 << 16  # the header region is read and decoded here; the body goes to the parser
+MAX_COLUMNS = 1000
+"""Most columns a text export may have (a record holds a handful; 10^5 columns of 5 rows took a
+minute and 1.9 GB before this limit)."""
 
 
 def _head_lines(path):
@@ -237,7 +245,17 @@ def _read_text(path, time, fs_hz, drop):
     header_no, header, body_start = lines[0]
     first = lines[1][1] if len(lines) > 1 else ""
     sep, decimal = _sniff(header, first)
-    names = _split_header(header, sep)
+    if "\r" in header or "\x00" in header:
+        raise ValueError(f"{path}: line {header_no}: a carriage return or NUL inside the line: old "
+                         "Mac line endings (CR only) or binary data are not supported; re-save the "
+                         "file with LF or CRLF line ends")
+    try:
+        names = _split_header(header, sep)
+    except ValueError as exc:
+        raise ValueError(f"{path}: line {header_no}: {exc}") from None
+    if len(names) > MAX_COLUMNS:
+        raise ValueError(f"{path}: line {header_no}: {len(names)} columns; at most {MAX_COLUMNS} "
+                         "are read (keep the time, the reference, the position and the current)")
     if all(_is_number(h, decimal) for h in names):
         raise ValueError(f"{path}: line {header_no}: the first row must be a header naming the "
                          "columns (for example t,r,x,y,i), got numbers")
@@ -254,7 +272,10 @@ def _read_text(path, time, fs_hz, drop):
     units = {}
     data_first_no = header_no + 1
     if len(lines) > 1:
-        fields = _split_header(first, sep)
+        try:
+            fields = _split_header(first, sep)
+        except ValueError as exc:
+            raise ValueError(f"{path}: line {lines[1][0]}: {exc}") from None
         if len(fields) == len(names) and not any(_is_number(f, decimal) for f in fields if f):
             units = {n: f.strip("[]()") for n, f in zip(names, fields)}
             decimal = _sniff(header, lines[2][1] if len(lines) > 2 else "")[1]
@@ -328,8 +349,9 @@ def _read_text(path, time, fs_hz, drop):
         arr = col.to_numpy(dtype=float)
         if not np.all(np.isfinite(arr)):
             i = int(np.argmax(~np.isfinite(arr)))
-            what = "an empty or missing value" if pd.isna(frame[n].iloc[i]) else \
-                f"{frame[n].iloc[i]!r}"
+            raw_value = frame[n].iloc[i]
+            what = "an empty or missing value" if pd.isna(raw_value) else \
+                f"{float(raw_value) if isinstance(raw_value, (float, np.floating)) else raw_value!r}"
             raise ValueError(f"{path}: line {line_of(i)}, column {n!r}: {what}; NaN, empty or "
                              "infinite values are not allowed")
         if j == j_time:
@@ -408,33 +430,40 @@ def _read_pyarrow(path, offset, sep, n_columns, j_time, dropped):
     stamps = np.zeros(capacity if j_time is not None else 0)
     where = {j: others.index(j) for j in others}
     rows = 0
+    clean = True
     try:
         with open(path, "rb") as fh:
             fh.seek(offset)
-            reader = pacsv.open_csv(
-                fh, read_options=pacsv.ReadOptions(column_names=names, block_size=_BLOCK_BYTES),
-                parse_options=pacsv.ParseOptions(delimiter=sep, quote_char='"'),
-                convert_options=pacsv.ConvertOptions(
-                    column_types={names[j]: pa.float64() for j in keep},
-                    include_columns=[names[j] for j in keep]),
-                memory_pool=pa.system_memory_pool())
-            for batch in reader:
-                n = batch.num_rows
-                if rows + n > capacity:  # the estimate was short: grow by half
-                    capacity = max(rows + n, capacity + capacity // 2)
-                    grown = np.zeros((capacity, len(others)), order="F")
-                    grown[:rows] = store[:rows]
-                    store = grown
-                    if j_time is not None:
-                        stamps = np.concatenate([stamps[:rows], np.zeros(capacity - rows)])
-                for j in keep:
-                    column = batch.column(names[j])
-                    if column.null_count:
-                        return None
-                    target = stamps if j == j_time else store[:, where[j]]
-                    target[rows:rows + n] = column.to_numpy(zero_copy_only=False)
-                rows += n
+            # the reader reads ahead on threads: close it (with) before leaving, never mid-stream
+            with pacsv.open_csv(
+                    fh, read_options=pacsv.ReadOptions(column_names=names, block_size=_BLOCK_BYTES),
+                    parse_options=pacsv.ParseOptions(delimiter=sep, quote_char='"'),
+                    convert_options=pacsv.ConvertOptions(
+                        column_types={names[j]: pa.float64() for j in keep},
+                        include_columns=[names[j] for j in keep]),
+                    memory_pool=pa.system_memory_pool()) as reader:
+                for batch in reader:  # read to the end even after a defect: no thread left behind
+                    if not clean:
+                        continue
+                    n = batch.num_rows
+                    if rows + n > capacity:  # the estimate was short: grow by half
+                        capacity = max(rows + n, capacity + capacity // 2)
+                        grown = np.zeros((capacity, len(others)), order="F")
+                        grown[:rows] = store[:rows]
+                        store = grown
+                        if j_time is not None:
+                            stamps = np.concatenate([stamps[:rows], np.zeros(capacity - rows)])
+                    for j in keep:
+                        column = batch.column(names[j])
+                        if column.null_count:
+                            clean = False
+                            break
+                        target = stamps if j == j_time else store[:, where[j]]
+                        target[rows:rows + n] = column.to_numpy(zero_copy_only=False)
+                    rows += n
     except (pa.ArrowException, ValueError, OSError):  # the C engine explains the defect
+        return None
+    if not clean:
         return None
     if rows == 0:
         return None
