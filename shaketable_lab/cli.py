@@ -560,18 +560,33 @@ def _cmd_reproduce(a, out):
     if folder is not None:
         from . import figures
 
-        os.makedirs(folder, exist_ok=True)
-        staging = tempfile.mkdtemp(prefix=".tmp-figures-", dir=folder)
-        try:  # draw into a hidden folder, then move each finished figure into place
-            for path in figures.save_paper_figures(staging, cmp):
-                final = os.path.join(a.out, os.path.basename(path))
-                from .io import check_output_path
+        # the folders this run creates (the first missing one and those below it): removed
+        # again, if still empty, when the run stops before writing (an error, SIGINT, SIGTERM)
+        created = []
+        probe = os.path.abspath(folder)
+        while not os.path.exists(probe):
+            created.append(probe)
+            probe = os.path.dirname(probe)
+        try:
+            os.makedirs(folder, exist_ok=True)
+            staging = tempfile.mkdtemp(prefix=".tmp-figures-", dir=folder)
+            try:  # draw into a hidden folder, then move each finished figure into place
+                for path in figures.save_paper_figures(staging, cmp):
+                    final = os.path.join(a.out, os.path.basename(path))
+                    from .io import check_output_path
 
-                check_output_path(final, name="--out")
-                os.replace(path, final)
-                written.append(final)
-        finally:
-            shutil.rmtree(staging, ignore_errors=True)
+                    check_output_path(final, name="--out")
+                    os.replace(path, final)
+                    written.append(final)
+            finally:
+                shutil.rmtree(staging, ignore_errors=True)
+        except BaseException:
+            for made in created:  # deepest first; a folder holding anything stays
+                try:
+                    os.rmdir(made)
+                except OSError:
+                    break
+            raise
     if a.json:
         _print_json({"rows": rows, "conventions": [c.__dict__ for c in conventions],
                      "figures": written}, out)
@@ -695,8 +710,19 @@ def _cmd_experiment(a, out, err):
 
     dest = _csv_destination(a)
     table = MysteryTable(_validate.whole_number("--mystery", a.mystery))
-    record = table.run(ff_gain=a.ff, f0_hz=a.f0, amplitude_m=a.amplitude, periods=a.periods,
-                       repeat=a.repeat)
+    f0 = _validate.positive("--f0", a.f0)
+    per_period = _validate.samples_per_period(table.fs_hz, f0, max(a.periods, 1))
+    fewest = getattr(_validate, "MIN_SAMPLES_PER_PERIOD", 2)  # the library's rule, if it has one
+    if per_period is None or per_period < fewest:
+        raise UsageError(f"--f0 must divide the mystery table's sample rate {table.fs_hz:g} Hz "
+                         f"into a whole number of samples per period, at least {fewest} "
+                         f"(e.g. 1, 2.5 or 10 Hz), got "
+                         f"{_validate.show(f0)} Hz")
+    try:
+        record = table.run(ff_gain=a.ff, f0_hz=f0, amplitude_m=a.amplitude, periods=a.periods,
+                           repeat=a.repeat)
+    except _validate.ParameterError as exc:  # named by experiment's options, not simulate's
+        raise UsageError(" ".join(exc.render(_EXPERIMENT_OPTION_OF).split())) from None
     _write_csv(dest, record.columns, out)
     r, y, i = record.column("r"), record.column("y"), record.column("i")
     result = {"mystery": a.mystery, "ff_gain": a.ff, "f0_hz": a.f0, "amplitude_m": a.amplitude,
@@ -732,7 +758,10 @@ _OPTION_OF = {"fs_hz": "--fs", "f0_hz": "--f0", "noise_m": "--noise", "ff_gain":
               "bristle_damping_a_s_per_m": "--sigma1", "repeat": "--repeat",
               "ilc_iterations": "--ilc-iterations", "time_scale": "--time-scale",
               "scale": "--scale", "damping": "--damping", "dt_s": "--dt",
-              "duration_s": "--duration", "pga_g": "--pga"}
+              "duration_s": "--duration", "pga_g": "--pga", "stroke_m": "--stroke"}
+
+_EXPERIMENT_OPTION_OF = {**_OPTION_OF, "fs_hz": "the mystery table's sample rate"}
+"""``experiment`` has no --fs: the mystery table fixes the rate, so messages name it instead."""
 
 
 def _message(exc: BaseException) -> str:

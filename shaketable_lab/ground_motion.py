@@ -26,10 +26,14 @@ import numpy as np
 from . import _validate
 from .signals import as_generator
 
-__all__ = ["G", "GroundMotion", "el_centro_1940", "read_at2", "read_plain", "kanai_tajimi"]
+__all__ = ["G", "GroundMotion", "el_centro_1940", "read_at2", "read_plain", "kanai_tajimi",
+           "MAX_PGA_G"]
 
 G = 9.80665
 """Standard gravity, m/s² (the unit g of every acceleration here)."""
+
+MAX_PGA_G = 100.0
+"""Largest PGA a synthetic motion may be given, g (over 20 times the largest recorded, about 4 g)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -276,7 +280,8 @@ def kanai_tajimi(*, duration_s: float = 20.0, dt_s: float = 0.01, pga_g: float =
         raise ValueError(f"duration_s / dt_s must give at least 16 samples, got {n}")
     if n > 10_000_000:
         raise ValueError(f"duration_s / dt_s gives {n} samples; at most 10 000 000 are allowed")
-    pga_g = _validate.positive("pga_g", pga_g)
+    pga_g = _validate.at_most("pga_g", _validate.positive("pga_g", pga_g), MAX_PGA_G, "g",
+                              "over 20 times the largest ground acceleration recorded, about 4 g")
     omega_g = _validate.positive("omega_g", omega_g)
     zeta_g = _validate.positive("zeta_g", zeta_g)
     omega_f = _validate.positive("omega_f", omega_f)

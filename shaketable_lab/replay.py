@@ -37,6 +37,7 @@ The chain, each step documented where it happens:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -50,10 +51,20 @@ from .spectra import ResponseSpectrum, default_periods, response_spectrum
 
 __all__ = ["CommandLimits", "TableCommand", "table_command", "double_integral", "ReplayResult",
            "replay", "ilc_update", "compare_controllers", "spectrum_ratio_study", "RatioStudy",
-           "CONTROLLERS", "DEFAULT_STROKE_M"]
+           "CONTROLLERS", "DEFAULT_STROKE_M", "MIN_COMMAND_M", "MAX_COMMAND_M"]
 
 DEFAULT_STROKE_M = 0.0762
 """Stroke used by ``fit_stroke`` when no limits are given: ±76.2 mm (a Shake Table II–class table)."""
+
+MIN_COMMAND_M = 1e-9
+"""Smallest stroke, and smallest command peak, accepted: 1 nm, m.
+
+Below it no encoder resolves the motion (Shake Table II's encoder counts in
+micrometres; the finest optical encoders in nanometres): the table would not
+move, and an error of 0 m would be reported as a perfect replay."""
+
+MAX_COMMAND_M = 1000.0
+"""Largest stroke, and largest command peak, accepted: 1 km, m (as ``simulate``'s amplitude)."""
 
 CONTROLLERS = ("pd", "friction-ff", "friction-ff+acceleration", "ilc")
 """The controllers :func:`compare_controllers` runs, in order."""
@@ -84,6 +95,11 @@ class CommandLimits:
         for name in ("stroke_m", "velocity_m_s", "acceleration_m_s2", "current_a"):
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
+        if self.stroke_m is not None and not MIN_COMMAND_M <= self.stroke_m <= MAX_COMMAND_M:
+            raise _validate.ParameterError(
+                f"{{0}} must lie in [{MIN_COMMAND_M:g}, {MAX_COMMAND_M:g}] m (1 nm, below which no "
+                f"encoder resolves the motion, to 1 km), got {_validate.show(self.stroke_m)} m",
+                "stroke_m")
 
     @classmethod
     def of(cls, limits) -> "CommandLimits":
@@ -282,14 +298,34 @@ def table_command(motion: GroundMotion, *, fs_hz: float = 10_000.0, scale: float
         raise TypeError(f"plant must be a PlantParameters, got {type(plant).__name__}")
 
     dt = motion.dt_s * time_scale
-    n_pad = int(round(pad_s / dt))
+    # sizes from floats first: a tiny time_scale pads with pad_s / dt zeros, a large one
+    # stretches the record to many controller samples; nothing is allocated before the checks
+    n_pad_f = pad_s / dt if dt > 0 else (0.0 if pad_s == 0 else math.inf)
+    n_rec_f = motion.acceleration_g.size + 2.0 * n_pad_f
+    played_s = (motion.acceleration_g.size - 1 + 2.0 * n_pad_f) * dt
+    n_out_f = math.floor(played_s * fs_hz) + 1.0 if math.isfinite(played_s * fs_hz) else math.inf
+    if n_out_f > max_samples:
+        raise _validate.ParameterError(
+            f"the command would hold {n_out_f:.3g} samples ({played_s:.4g} s played at "
+            f"{{1}} = {time_scale:g}, sampled at {{0}} = {fs_hz:g} Hz; about "
+            f"{_validate.format_bytes(8.0 * n_out_f)} per signal), beyond max_samples = "
+            f"{max_samples}: lower {{0}} or {{1}}", "fs_hz", "time_scale")
+    # the padded record, its interpolation onto the controller grid and the FFT work arrays
+    # (complex spectra of up to 4 n_out points): about 2 arrays of n_rec and 40 of n_out
+    _validate.check_memory(8.0 * (2.0 * n_rec_f + 40.0 * n_out_f),
+                           f"a command from {n_rec_f:.3g} record samples (the record at {{0}} = "
+                           f"{time_scale:g} with {pad_s:g} s of padding at each end) and "
+                           f"{n_out_f:.3g} samples at {{1}} = {fs_hz:g} Hz", "time_scale", "fs_hz")
+    n_pad = int(round(n_pad_f))
     n_rec = motion.acceleration_g.size + 2 * n_pad
     n_out = int(np.floor((n_rec - 1) * dt * fs_hz)) + 1
-    if n_out > max_samples:
-        raise ValueError(f"the command would hold {n_out} samples at fs_hz = {fs_hz:g} Hz "
-                         f"(max_samples = {max_samples}); lower fs_hz, time_scale or pad_s")
     if highpass_hz >= 0.5 / dt:
         raise ValueError(f"highpass_hz must be below the record's Nyquist frequency {0.5 / dt:g} Hz")
+    played_pga_g = motion.pga_g / time_scale**2
+    if not played_pga_g <= 1e100:  # far beyond any table; the integration would overflow
+        raise _validate.ParameterError(
+            f"the record played at {{0}} = {time_scale:g} peaks at {played_pga_g:.3g} g, too large "
+            f"to integrate into a command; raise {{0}}", "time_scale")
     acc = np.concatenate([np.zeros(n_pad), motion.acceleration_g * G / time_scale**2,
                           np.zeros(n_pad)])
     t = np.arange(n_out) / fs_hz
@@ -316,6 +352,22 @@ def table_command(motion: GroundMotion, *, fs_hz: float = 10_000.0, scale: float
             caps.append((lim.current_a - friction.breakaway_a) / (plant.K_f * peak_a))
         if caps:
             scale = min(scale, stroke_fraction * min(caps))
+    peak_m = scale * peak_unit
+    if fit_stroke:
+        named = ("stroke_m", "stroke_fraction")
+        why = "the fitted scale (stroke_fraction of the stroke, or less where another limit binds)"
+    else:
+        named = ("scale",)
+        why = f"{{0}} = {_validate.show(scale)}"
+    if not peak_m >= MIN_COMMAND_M:
+        raise _validate.ParameterError(
+            f"{why} gives a command peaking at {peak_m:.3g} m, below {MIN_COMMAND_M:g} m (1 nm): "
+            f"no encoder resolves that motion, so the table would not move; raise "
+            + " or ".join(f"{{{k}}}" for k in range(len(named))), *named)
+    if not peak_m <= MAX_COMMAND_M:
+        raise _validate.ParameterError(
+            f"{why} gives a command peaking at {peak_m:.3g} m, beyond {MAX_COMMAND_M:g} m (1 km); "
+            f"lower " + " or ".join(f"{{{k}}}" for k in range(len(named))), *named)
     d, v, a = scale * d_unit, scale * v_unit, scale * a_unit
     target = GroundMotion(motion.acceleration_g * scale / time_scale**2, dt,
                           f"{motion.name} × {scale:.4g}" + (f", time × {time_scale:g}"

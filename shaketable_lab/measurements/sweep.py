@@ -7,6 +7,7 @@ or the gain of least J), the bracket around it and the gains to measure next;
 
 from __future__ import annotations
 
+import math
 import os
 import re
 from dataclasses import dataclass
@@ -15,7 +16,25 @@ import numpy as np
 
 from .analysis import analyze_measurement
 
-__all__ = ["SweepRun", "SweepResult", "tune_from_records", "ff_from_name", "read_manifest"]
+__all__ = ["SweepRun", "SweepResult", "tune_from_records", "ff_from_name", "read_manifest",
+           "MAX_FF_A"]
+
+MAX_FF_A = 1e9
+"""Largest feedforward gain a sweep accepts, A: the model's current range, as everywhere else
+in the package (``simulate.MAX_CURRENT_A``, the CLI's ``--ff``)."""
+
+
+def _checked_ff(value: float, where: str) -> float:
+    """``value`` if it is a finite gain in [0, :data:`MAX_FF_A`], else a ValueError naming ``where``."""
+    if not (math.isfinite(value) and 0.0 <= value <= MAX_FF_A):
+        raise ValueError(f"{where}: FF must be a finite gain in [0, {MAX_FF_A:g}] A, got "
+                         f"{_short(value)} A")
+    return value
+
+
+def _short(value) -> str:
+    text = repr(value) if isinstance(value, float) else str(value)
+    return text if len(text) <= 40 else text[:37] + "..."
 
 
 @dataclass(frozen=True)
@@ -144,6 +163,8 @@ def tune_from_records(records, ff_values, *, f0_hz: float, input: str = "r", out
     from ..tuning import zero_cost_band
 
     records, ff_values = list(records), [float(v) for v in ff_values]
+    for k, v in enumerate(ff_values):
+        _checked_ff(v, f"ff_values[{k}]")
     if len(records) != len(ff_values):
         raise ValueError(f"{len(records)} records but {len(ff_values)} FF values")
     if len(records) < 2:
@@ -206,7 +227,9 @@ def ff_from_name(path, pattern: str) -> float:
     m = re.fullmatch(regex, os.path.basename(str(path)))
     if not m:
         raise ValueError(f"{path}: the name does not match the pattern {pattern!r}")
-    return float(m.group("ff").replace("p", ".").replace("_", "."))
+    text = m.group("ff")
+    return _checked_ff(float(text.replace("p", ".").replace("_", ".")),
+                       f"{path}: the FF {_short(text)!r} in the name")
 
 
 def read_manifest(path) -> list:
@@ -218,7 +241,12 @@ def read_manifest(path) -> list:
     """
     import csv
 
+    from ..io import describe_path
+
     path = str(path)
+    what = describe_path(path)
+    if what is not None:
+        raise ValueError(f"{path}: is {what}, not a manifest file (a CSV with columns file,ff)")
     if not os.path.isfile(path):
         raise ValueError(f"{path}: no such file")
     with open(path, newline="", encoding="utf-8-sig") as fh:
@@ -232,7 +260,9 @@ def read_manifest(path) -> list:
         try:
             ff = float(row["ff"])
         except ValueError:
-            raise ValueError(f"{path}: line {n}, column 'ff': {row['ff']!r} is not a number") from None
+            raise ValueError(f"{path}: line {n}, column 'ff': {_short(row['ff'])!r} is not a "
+                             "number") from None
+        _checked_ff(ff, f"{path}: line {n}, column 'ff' ({_short(row['ff'])!r})")
         f = row["file"]
         out.append((f if os.path.isabs(f) else os.path.join(folder, f), ff))
     return out

@@ -17,7 +17,8 @@ import numpy as np
 from .. import _validate
 from ..friction import Coulomb
 from ..hosidf import analyze_simulation
-from ..simulate import simulate, simulate_batch
+from ..simulate import (MAX_AMPLITUDE_M, MAX_CURRENT_A, MAX_NOISE_M, run_memory_bytes, simulate,
+                        simulate_batch)
 from ..tuning import hosidf_cost, tune_feedforward, zero_cost_band
 
 __all__ = ["FS_HZ", "NO_MOTION_FRACTION", "allowed_f0", "LabSettings", "LabNote", "LabView", "LabModel",
@@ -100,8 +101,35 @@ class LabSettings:
                     seed=self.seed, derivative_cutoff_hz=self.derivative_cutoff_hz)
 
 
-def _checked(s: LabSettings) -> LabSettings:
-    """The settings with every field validated under its own name (ValueError/TypeError)."""
+def _checked(s: LabSettings, changed=()) -> LabSettings:
+    """The settings with every field validated under its own name (ValueError/TypeError).
+
+    The ranges are the command line's (amplitude up to 1 km, FF and friction up to the model's
+    current range, the memory budget for a run and for the J(FF) curve); a run or a curve too
+    large for the budget names first the setting among ``changed`` that makes it large.
+    """
+    s = _checked_fields(s)
+    per_period = FS_HZ / s.f0_hz
+
+    def blame(*names):
+        return tuple(sorted(names, key=lambda n: n not in changed))
+
+    run = (f"a run of {{0}} = {s.periods} period(s) of {per_period:.6g} samples ({{1}} = "
+           f"{s.f0_hz:g} Hz at the lab's {FS_HZ:g} Hz)")
+    names = blame("periods", "f0_hz")
+    if names[0] == "f0_hz":
+        run = (f"a run at {{0}} = {s.f0_hz:g} Hz ({per_period:.6g} samples per period at the "
+               f"lab's {FS_HZ:g} Hz) over {{1}} = {s.periods} period(s)")
+    n_samples = float(s.periods) * per_period
+    _validate.check_memory(run_memory_bytes(n_samples, rows=1, stored=4), run, *names)
+    names = blame("curve_points", "periods", "f0_hz")
+    _validate.check_memory(run_memory_bytes(n_samples, rows=s.curve_points, stored=1),
+                           f"a J(FF) curve of {{0}} = {s.curve_points} runs of {n_samples:.3g} "
+                           f"samples ({{1}}, {{2}})", *names)
+    return s
+
+
+def _checked_fields(s: LabSettings) -> LabSettings:
     ratio = FS_HZ / _validate.positive("f0_hz", s.f0_hz)
     if abs(ratio - round(ratio)) > 1e-9 * ratio:
         raise ValueError(f"f0_hz must give a whole number of samples per period at the lab's "
@@ -112,16 +140,20 @@ def _checked(s: LabSettings) -> LabSettings:
         cutoff = _validate.positive("derivative_cutoff_hz", cutoff)
     return replace(
         s,
-        coulomb_a=_validate.nonnegative("coulomb_a", s.coulomb_a),
-        noise_m=_validate.nonnegative("noise_m", s.noise_m),
+        coulomb_a=_validate.at_most("coulomb_a", _validate.nonnegative("coulomb_a", s.coulomb_a),
+                                    MAX_CURRENT_A, "A", "the model's current range"),
+        noise_m=_validate.at_most("noise_m", _validate.nonnegative("noise_m", s.noise_m),
+                                  MAX_NOISE_M, "m"),
         f0_hz=float(s.f0_hz),
-        amplitude_m=_validate.positive("amplitude_m", s.amplitude_m),
+        amplitude_m=_validate.at_most("amplitude_m", _validate.positive("amplitude_m", s.amplitude_m),
+                                      MAX_AMPLITUDE_M, "m"),
         eta=_validate.in_open_interval("eta", s.eta, 0.0, 1.0),
         periods=_validate.whole_number("periods", s.periods, minimum=3),
         derivative_cutoff_hz=cutoff,
         harmonics=_validate.whole_number("harmonics", s.harmonics, minimum=2),
         seed=_validate.whole_number("seed", s.seed),
-        ff_max=_validate.positive("ff_max", s.ff_max),
+        ff_max=_validate.at_most("ff_max", _validate.positive("ff_max", s.ff_max), MAX_CURRENT_A,
+                                 "A", "the model's current range"),
         curve_points=_validate.whole_number("curve_points", s.curve_points, minimum=2),
     )
 
@@ -237,7 +269,7 @@ class LabModel:
         if unknown:
             raise TypeError(f"LabModel.set got unknown setting(s) {', '.join(unknown)}; "
                             f"the settings are {', '.join(sorted(names))}")
-        self.settings = _checked(replace(self.settings, **changes))
+        self.settings = _checked(replace(self.settings, **changes), tuple(changes))
         return self.settings
 
     _CACHE_SIZE = 8  # settings remembered: a baseline run holds about 3 MB
