@@ -23,6 +23,7 @@ chapters:
       - file: book/api_reference_analysis
       - file: book/api_reference_tuning
       - file: book/api_reference_reproduction
+      - file: book/api_reference_studies
       - file: book/api_reference_earthquakes
       - file: book/api_reference_figures
       - file: book/api_reference_data
