@@ -24,6 +24,12 @@ Sizes: :func:`check_memory` refuses a computation whose estimated memory
 exceeds :func:`memory_budget_bytes` — half of the memory available when it
 is asked, or the environment variable ``SHAKETABLE_LAB_MAX_MEMORY`` (bytes,
 or with a suffix ``K``, ``M``, ``G``, ``T``: ``SHAKETABLE_LAB_MAX_MEMORY=2G``).
+
+Time: :func:`check_work` refuses a simulation whose estimated work — the
+integrator's sub-steps, summed over samples and rows — exceeds
+:func:`work_budget_substeps` (:data:`WORK_BUDGET_SUBSTEPS`, or the environment
+variable ``SHAKETABLE_LAB_MAX_SUBSTEPS``), so that no run takes hours (and none
+sits for long in compiled code, where a signal waits for it to return).
 """
 
 from __future__ import annotations
@@ -51,11 +57,16 @@ __all__ = [
     "callable_or_none",
     "samples_per_period",
     "whole_multiple",
+    "MIN_SAMPLES_PER_PERIOD",
     "MEMORY_ENV",
     "MEMORY_FRACTION",
     "memory_budget_bytes",
     "format_bytes",
     "check_memory",
+    "WORK_ENV",
+    "WORK_BUDGET_SUBSTEPS",
+    "work_budget_substeps",
+    "check_work",
 ]
 
 
@@ -279,11 +290,20 @@ def whole_multiple(name: str, fs_hz: float, f0_hz: float, rtol: float | None = N
     """Return ``fs_hz / f0_hz`` as an int, or raise if it is not whole (:func:`samples_per_period`).
 
     Exact harmonic bins (and a reference that repeats sample for sample)
-    need a whole number of samples in each period.  ``name`` is the
+    need a whole number of samples in each period, and at least
+    :data:`MIN_SAMPLES_PER_PERIOD` of them (``f0_hz`` is blamed otherwise).  ``name`` is the
     parameter blamed; ``rtol`` is accepted for older callers and ignored
     (there is one rule).
     """
     P = samples_per_period(fs_hz, f0_hz, n_periods)
+    ratio = fs_hz / f0_hz
+    too_few = P < MIN_SAMPLES_PER_PERIOD if P is not None else ratio < MIN_SAMPLES_PER_PERIOD
+    if too_few:
+        raise ParameterError(
+            f"{{0}} must be at most {{1}}/{MIN_SAMPLES_PER_PERIOD}: the sample rate must be more "
+            f"than twice f0 (at fs/2 a sampled sine can vanish at every sample), so at least "
+            f"{MIN_SAMPLES_PER_PERIOD} samples per period; f0 = {f0_hz:g} Hz and "
+            f"fs = {fs_hz:g} Hz give {ratio:.6g} samples per period", "f0_hz", "fs_hz")
     if P is None:
         other = "f0_hz" if name == "fs_hz" else "fs_hz"
         raise ParameterError(
@@ -293,6 +313,9 @@ def whole_multiple(name: str, fs_hz: float, f0_hz: float, rtol: float | None = N
             f"than {_SLIP_SAMPLES:g} sample", name, other)
     return P
 
+
+MIN_SAMPLES_PER_PERIOD = 3
+"""Fewest samples per period :func:`whole_multiple` accepts (f0 at fs/2 samples a sine at its zeros)."""
 
 MEMORY_ENV = "SHAKETABLE_LAB_MAX_MEMORY"
 """Environment variable that sets the memory budget (bytes, or with K, M, G, T)."""
@@ -377,3 +400,60 @@ def check_memory(estimate_bytes: float, what: str, *names: str) -> None:
                   else f"{MEMORY_FRACTION:g} of the available memory; set {MEMORY_ENV} to change it")
         raise ParameterError(f"{what} would need about {format_bytes(estimate_bytes)} of memory, "
                              f"beyond the budget of {format_bytes(budget)} ({source})", *names)
+
+
+WORK_ENV = "SHAKETABLE_LAB_MAX_SUBSTEPS"
+"""Environment variable that sets the work budget (integrator sub-steps of one run)."""
+
+WORK_BUDGET_SUBSTEPS = 1e9
+"""Default work budget, integrator sub-steps of one run (samples × sub-steps per sample × rows).
+
+The kernel takes a few million sub-steps a second on one core, so the budget
+bounds a run to a few minutes; a default run takes 1e5, a default tuning 6.2e7."""
+
+
+def work_budget_substeps() -> float:
+    """The most integrator sub-steps one run may plan: ``SHAKETABLE_LAB_MAX_SUBSTEPS`` or the default.
+
+    Raises
+    ------
+    ValueError
+        If the environment variable is set but is not a positive number.
+    """
+    text = os.environ.get(WORK_ENV, "").strip()
+    if not text:
+        return WORK_BUDGET_SUBSTEPS
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not math.isfinite(value) or value <= 0:
+        raise ParameterError(f"the environment variable {{0}} must be a positive number of "
+                             f"sub-steps such as 1e9, got {show(text)}", WORK_ENV)
+    return value
+
+
+def check_work(estimate_substeps: float, what: str, *names: str) -> None:
+    """Refuse a run whose estimated work exceeds :func:`work_budget_substeps`.
+
+    Parameters
+    ----------
+    estimate_substeps : float
+        Integrator sub-steps the run would take (may be huge or inf: it is never run).
+    what : str
+        What makes it long, with ``{0}``, ``{1}``, … for the parameters (as
+        :class:`ParameterError`).
+    *names : str
+        The parameters to lower, the first one at fault.
+
+    Raises
+    ------
+    ParameterError
+        Naming the parameters, the estimate and the budget.
+    """
+    budget = work_budget_substeps()
+    if not estimate_substeps <= budget:  # NaN is refused too
+        source = (WORK_ENV if os.environ.get(WORK_ENV, "").strip()
+                  else f"set {WORK_ENV} to change it")
+        raise ParameterError(f"{what} would take about {estimate_substeps:.3g} integrator "
+                             f"sub-steps, beyond the budget of {budget:.3g} ({source})", *names)

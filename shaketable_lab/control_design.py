@@ -283,8 +283,9 @@ def derivative_filter_coefficient(fs_hz: float, cutoff_hz: float | None) -> floa
         return 0.0
     cutoff_hz = _validate.positive("derivative_cutoff_hz", cutoff_hz)
     if cutoff_hz >= fs_hz / 2.0:
-        raise ValueError(
-            f"derivative_cutoff_hz must be below fs/2 = {fs_hz / 2:g} Hz, got {cutoff_hz!r}")
+        raise _validate.ParameterError(
+            f"{{0}} must be below {{1}}/2 = {fs_hz / 2:g} Hz, got {_validate.show(cutoff_hz)}",
+            "derivative_cutoff_hz", "fs_hz")
     return math.exp(-2.0 * math.pi * cutoff_hz / fs_hz)
 
 

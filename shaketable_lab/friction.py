@@ -155,8 +155,9 @@ class Friction:
         _validate.positive("stribeck_velocity_m_s", self.stribeck_velocity_m_s)
         _validate.nonnegative("viscous_a_s_per_m", self.viscous_a_s_per_m)
         if self.static_a < self.coulomb_a:
-            raise ValueError(
-                f"static_a must be >= coulomb_a = {self.coulomb_a:g} A, got {self.static_a!r}")
+            raise _validate.ParameterError(
+                f"{{0}} must be >= {{1}} = {self.coulomb_a:g} A, got "
+                f"{_validate.show(self.static_a)}", "static_a", "coulomb_a")
 
     @property
     def has_stribeck(self) -> bool:

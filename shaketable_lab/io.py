@@ -10,6 +10,7 @@ renames it, so a failed write never leaves half a file behind.
 from __future__ import annotations
 
 import csv
+import errno
 import os
 import stat
 import tempfile
@@ -200,7 +201,8 @@ def check_output_path(path, *, name: str = "path") -> Path:
     file, or a symbolic link to one (the link is kept and its target is
     written).  Refused, with a one-sentence :class:`ValueError` naming the
     path: an empty name, a folder, a device, a FIFO or socket, a link to a
-    missing file, a missing folder, a name longer than the file system
+    missing file, a missing folder, a loop of symbolic links (or any other
+    error from looking the path up), a name longer than the file system
     allows, a read-only file, and a folder where no file can be created
     (read-only file system, no permission, ``/proc``).
 
@@ -221,6 +223,13 @@ def check_output_path(path, *, name: str = "path") -> Path:
     text = os.fspath(path)
     if not str(text).strip():
         raise _validate.ParameterError("{0} needs a file name, got an empty one", name)
+    try:  # a loop of links (ELOOP), a file used as a folder (ENOTDIR), no permission, …
+        os.stat(text)
+    except FileNotFoundError:
+        pass  # a new file, or a link to a missing one (described below)
+    except OSError as exc:
+        if exc.errno != errno.ENAMETOOLONG:  # a name too long is measured below
+            raise ValueError(f"{text}: cannot be written ({exc.strerror or exc})") from None
     what = describe_path(text)
     if what is not None:
         raise ValueError(f"{text}: is {what}; give the name of a regular file to write")

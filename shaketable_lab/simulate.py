@@ -39,7 +39,10 @@ LuGre friction (:class:`~shaketable_lab.friction.LuGre`) is integrated with
 ``lugre_substeps`` sub-steps per sample, by default the smallest number that
 keeps :math:`h\\,\\max(\\sqrt{\\sigma_0/K_f},\\,(2\\sigma_1+\\sigma_2)/K_f)`
 at or below :data:`LUGRE_STEP_FRACTION` (one sub-step at 10 kHz with the
-default parameters).
+default parameters).  A stiff or strongly damped LuGre model needs many: a run
+whose sub-steps (:func:`run_work_substeps`) exceed the work budget
+(:func:`~shaketable_lab._validate.work_budget_substeps`) is refused before it
+starts, as one beyond the memory budget is.
 """
 
 from __future__ import annotations
@@ -105,7 +108,8 @@ def run_memory_bytes(n_samples: float, rows: int = 1, stored: int = 3) -> float:
     return 8.0 * float(n_samples) * (9 + rows * stored)
 
 __all__ = ["FF_SIGN_SOURCES", "LUGRE_STEP_FRACTION", "MAX_AMPLITUDE_M", "MAX_CURRENT_A",
-           "MAX_NOISE_M", "run_memory_bytes", "LoopSettings", "SimulationResult",
+           "MAX_NOISE_M", "run_memory_bytes", "run_work_substeps", "LoopSettings",
+           "SimulationResult",
            "BatchResult", "TrackingMetrics", "simulate", "simulate_batch", "tracking_metrics",
            "delayed_loop_poles", "largest_stable_delay", "lugre_substeps_per_sample"]
 
@@ -510,9 +514,87 @@ def lugre_substeps_per_sample(friction: LuGre, K_f: float, fs_hz: float) -> int:
         raise TypeError(f"friction must be a LuGre, got {type(friction).__name__}")
     K_f = _validate.positive("K_f", K_f)
     fs_hz = _validate.positive("fs_hz", fs_hz)
-    rate = max(math.sqrt(friction.bristle_stiffness_a_per_m / K_f),
-               (2.0 * friction.bristle_damping_a_s_per_m + friction.viscous_a_s_per_m) / K_f)
-    return max(1, math.ceil(rate / (fs_hz * LUGRE_STEP_FRACTION) - 1e-9))
+    return max(1, math.ceil(_lugre_substeps_float(friction, K_f, fs_hz) - 1e-9))
+
+
+def _lugre_rates(friction: LuGre, K_f: float) -> tuple[float, float]:
+    """The presliding spring's angular frequency and the bristles' fastest damping rate, 1/s."""
+    return (math.sqrt(friction.bristle_stiffness_a_per_m / K_f),
+            (2.0 * friction.bristle_damping_a_s_per_m + friction.viscous_a_s_per_m) / K_f)
+
+
+def _lugre_substeps_float(friction: LuGre, K_f: float, fs_hz: float) -> float:
+    """:func:`lugre_substeps_per_sample` before rounding up, as a float (never a huge int)."""
+    return max(_lugre_rates(friction, K_f)) / (fs_hz * LUGRE_STEP_FRACTION)
+
+
+def run_work_substeps(n_samples: float, substeps_per_row) -> float:
+    """Estimated work of a run: integrator sub-steps, summed over the rows.
+
+    Each sample of a row costs its sub-steps per sample (LuGre's
+    :func:`lugre_substeps_per_sample` or ``lugre_substeps``, Stribeck's
+    ``stribeck_substeps``; 1 for the exact laws).  Used to refuse a run beyond
+    the work budget (:func:`~shaketable_lab._validate.work_budget_substeps`)
+    before it starts.
+
+    Parameters
+    ----------
+    n_samples : float
+        Controller samples of the run.
+    substeps_per_row : sequence of float
+        Sub-steps per sample of each row.
+
+    Examples
+    --------
+    >>> run_work_substeps(100_000, [1, 20])
+    2100000.0
+    """
+    return float(n_samples) * float(sum(float(k) for k in substeps_per_row))
+
+
+def _substeps_per_row(frictions, K_f: float, fs_hz: float, stribeck_substeps: int,
+                      lugre_substeps: int | None) -> list[float]:
+    """Sub-steps per sample of each row (floats: a stiff LuGre's may be astronomically many)."""
+    out = []
+    for f in frictions:
+        if isinstance(f, LuGre):
+            out.append(float(lugre_substeps) if lugre_substeps is not None else
+                       max(1.0, math.ceil(_lugre_substeps_float(f, K_f, fs_hz) - 1e-9)))
+        elif f.has_stribeck:
+            out.append(float(stribeck_substeps))
+        else:
+            out.append(1.0)
+    return out
+
+
+def _check_work(settings: LoopSettings, frictions, stribeck_substeps: int,
+                lugre_substeps: int | None) -> None:
+    """Refuse, before it starts, a run whose sub-steps exceed the work budget, naming the cause."""
+    K_f, fs_hz, n = settings.plant.K_f, settings.fs_hz, settings.n_samples
+    per_row = _substeps_per_row(frictions, K_f, fs_hz, stribeck_substeps, lugre_substeps)
+    work = run_work_substeps(n, per_row)
+    if work <= _validate.work_budget_substeps():
+        return
+    j = max(range(len(per_row)), key=per_row.__getitem__)
+    f, steps = frictions[j], per_row[j]
+    size = f"{_validate.show(n)} samples × {len(per_row)} row(s)"
+    if isinstance(f, LuGre) and lugre_substeps is None:
+        spring, damping = _lugre_rates(f, K_f)
+        names = ["bristle_stiffness_a_per_m", "bristle_damping_a_s_per_m", "viscous_a_s_per_m"]
+        if spring < damping:  # the damping sets the step: blame its larger part first
+            names = ([names[1], names[2]] if 2.0 * f.bristle_damping_a_s_per_m
+                     >= f.viscous_a_s_per_m else [names[2], names[1]]) + [names[0]]
+        values = {"bristle_stiffness_a_per_m": f.bristle_stiffness_a_per_m,
+                  "bristle_damping_a_s_per_m": f.bristle_damping_a_s_per_m,
+                  "viscous_a_s_per_m": f.viscous_a_s_per_m}
+        what = (f"LuGre friction with {{0}} = {_validate.show(values[names[0]])}, "
+                f"{{1}} = {_validate.show(values[names[1]])} and "
+                f"{{2}} = {_validate.show(values[names[2]])} needs {steps:.3g} sub-steps per "
+                f"sample at {{3}} = {fs_hz:g} Hz; {size}")
+        _validate.check_work(work, what, *names, "fs_hz")
+    name = "lugre_substeps" if isinstance(f, LuGre) else "stribeck_substeps"
+    _validate.check_work(work, f"{{0}} = {_validate.show(steps)} sub-steps per sample over "
+                         f"{size}", name)
 
 
 def _check_gains(gains) -> PDGains:
@@ -619,11 +701,7 @@ def _loop_settings(*, plant, gains, reference, amplitude_m, f0_hz, periods, dura
                                            "duration_s")
     elif not isinstance(reference, SampledReference):
         periods = _validate.whole_number("periods", periods, minimum=1)
-    if f0 is not None:
-        if fs_hz < 2.0 * f0:
-            raise _validate.ParameterError(f"{{0}} must be at least twice the reference "
-                                           f"frequency (>= {2 * f0:g} Hz), got {fs_hz:g} Hz",
-                                           "fs_hz")
+    if f0 is not None:  # whole_multiple also asks for 3 samples per period or more
         n_periods = duration_s * f0 if duration_s is not None else (
             periods if not isinstance(reference, SampledReference) else
             reference.position_m.size * f0 / fs_hz)
@@ -885,6 +963,7 @@ def simulate(*, ff_gain: float = 0.0, friction: Friction | None = None,
                                    encoder_resolution_m=encoder_resolution_m,
                                    current_limit_a=current_limit_a, delay_samples=delay_samples,
                                    limits=limits, rows=1, stored=4)
+    _check_work(settings, [friction], stribeck_substeps, lugre_substeps)
     t, r, out = _run(settings, rng, np.array([ff_gain]), [friction],
                      ("x", "y", "i", "friction"), stribeck_substeps, lugre_substeps)
     return SimulationResult(t, r, out["x"][0], out["y"][0], out["i"][0], out["friction"][0],
@@ -968,6 +1047,7 @@ encoder_resolution_m, current_limit_a, delay_samples, limits, lugre_substeps
                                    encoder_resolution_m=encoder_resolution_m,
                                    current_limit_a=current_limit_a, delay_samples=delay_samples,
                                    limits=limits, rows=gains_arr.size, stored=len(store))
+    _check_work(settings, frictions, stribeck_substeps, lugre_substeps)
     t, r, out = _run(settings, rng, gains_arr, frictions, store, stribeck_substeps, lugre_substeps)
     return BatchResult(t, r, out.get("x"), out.get("y"), out.get("i"),
                        gains_arr, tuple(frictions), settings, out["clipped_fraction"])

@@ -172,3 +172,42 @@ def test_strings_are_never_numbers():
         with pytest.raises(TypeError):
             check("x", "3")
     assert _validate.whole_number("x", 3.0) == 3 and _validate.finite("x", np.float32(2)) == 2.0
+
+
+@pytest.mark.parametrize("argv, options", [
+    (["--derivative-cutoff", "1e9"], ["--derivative-cutoff", "--fs"]),
+    (["--friction-model", "lugre", "--static", "0"], ["--static", "--friction"]),
+    (["--friction-model", "stribeck", "--static", "1"], ["--static", "--friction"]),
+])
+def test_cutoff_and_breakaway_messages_name_the_options(tmp_path, argv, options):
+    err = one_line(run(tmp_path, "simulate", "--periods", "2", "--fs", "1000", *argv))
+    assert all(o in err for o in options)
+    assert "derivative_cutoff_hz" not in err and "static_a" not in err and "coulomb_a" not in err
+
+
+def test_cutoff_and_breakaway_errors_name_the_parameters_in_the_library():
+    from shaketable_lab.control_design import derivative_filter_coefficient
+    from shaketable_lab.friction import LuGre
+
+    with pytest.raises(_validate.ParameterError, match="derivative_cutoff_hz") as info:
+        derivative_filter_coefficient(1000.0, 500.0)
+    assert info.value.parameters == ("derivative_cutoff_hz", "fs_hz")
+    with pytest.raises(_validate.ParameterError, match="static_a must be >= coulomb_a") as info:
+        LuGre(2.0, 0.0)
+    assert info.value.parameters == ("static_a", "coulomb_a")
+
+
+@pytest.mark.parametrize("f0", ["500", "400", "340", "600", "1000"])
+def test_a_reference_at_or_near_nyquist_is_refused_naming_f0_and_fs(tmp_path, f0):
+    err = one_line(run(tmp_path, "simulate", "--periods", "3", "--fs", "1000", "--f0", f0))
+    assert "--f0" in err and "--fs" in err and "3 samples per period" in err
+
+
+def test_three_samples_per_period_are_enough():
+    res = simulate(periods=3, fs_hz=1000.0, f0_hz=1000.0 / 3.0, amplitude_m=1e-3)
+    assert res.samples_per_period() == 3
+    # the sampled reference is not degenerate: its samples reach sin(2π/3)·A
+    assert np.max(np.abs(res.r)) == pytest.approx(1e-3 * np.sin(2 * np.pi / 3), rel=1e-12)
+    with pytest.raises(_validate.ParameterError) as info:
+        simulate(periods=3, fs_hz=1000.0, f0_hz=500.0)
+    assert info.value.parameters == ("f0_hz", "fs_hz")

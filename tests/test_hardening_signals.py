@@ -58,3 +58,52 @@ def test_the_handler_is_restored_after_main():
     before = signal.getsignal(signal.SIGTERM)
     assert main(["simulate", "--periods", "1"], out=io.StringIO(), err=io.StringIO()) == 0
     assert signal.getsignal(signal.SIGTERM) is before
+
+
+# The child imports the package, then, through an import hook, sends itself the signal while
+# ``python -m shaketable_lab`` is importing the command line (``shaketable_lab.cli``): the moment
+# before main() installs its own handling.  (A signal during the package's own import, before
+# ``__main__`` runs at all, is outside what ``__main__`` can catch.)
+_SIGNAL_DURING_IMPORT = """
+import os, runpy, signal, sys
+import shaketable_lab
+
+SIGNAL = getattr(signal, sys.argv[1])
+
+
+class SignalOnImport:
+    def find_spec(self, name, path=None, target=None):
+        if name == "shaketable_lab.cli":
+            sys.meta_path.remove(self)
+            os.kill(os.getpid(), SIGNAL)
+            for _ in range(1000):  # the handler runs between bytecodes, here
+                pass
+        return None
+
+sys.meta_path.insert(0, SignalOnImport())
+sys.argv = ["shaketable_lab", "simulate", "--periods", "2", "--csv", "out.csv"]
+runpy.run_module("shaketable_lab", run_name="__main__", alter_sys=True)
+"""
+
+
+@pytest.mark.parametrize("sig, status, line", [
+    ("SIGTERM", 143, "shaketable-lab: stopped by SIGTERM\n"),
+    ("SIGINT", 130, "shaketable-lab: interrupted\n")])
+def test_a_signal_while_the_command_line_is_imported_is_one_line(tmp_path, sig, status, line):
+    proc = subprocess.run([sys.executable, "-c", _SIGNAL_DURING_IMPORT, sig], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=120,
+                          preexec_fn=_default_signals)
+    assert proc.returncode == status, proc.stderr
+    assert proc.stderr == line and proc.stdout == ""
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_command_line_module_imports_nothing_heavy():
+    # the console script (shaketable_lab.cli:main) installs its handling in main(): the module
+    # itself must load quickly, without numba or scipy
+    code = ("import sys; import shaketable_lab.cli; "
+            "print(sorted(m for m in ('numba', 'scipy', 'matplotlib') if m in sys.modules))")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "[]"

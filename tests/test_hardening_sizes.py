@@ -94,3 +94,53 @@ def test_huge_numbers_in_messages_are_short(tmp_path):
     proc = cli(tmp_path, "simulate", "--periods", "1" + "0" * 300)
     assert proc.returncode == 2 and "1e+300" in proc.stderr
     assert len(proc.stderr) < 400 and "0" * 20 not in proc.stderr
+
+
+@pytest.mark.parametrize("argv, first", [
+    (["simulate", "--sigma0", "1e300"], "--sigma0"),
+    (["simulate", "--sigma1", "1e300"], "--sigma1"),
+    (["simulate", "--viscous", "1e9"], "--viscous"),
+    (["simulate", "--sigma0", "1e17"], "--sigma0"),
+    (["tune", "--sigma0", "1e300"], "--sigma0"),
+])
+def test_a_lugre_run_beyond_the_work_budget_is_refused_before_it_starts(tmp_path, argv, first):
+    proc = cli(tmp_path, *argv[:1], "--periods", "3", "--fs", "1000", "--friction-model", "lugre",
+               *argv[1:])
+    assert proc.returncode == 2, proc.stderr
+    err = proc.stderr
+    assert err.count("\n") == 1 and "Traceback" not in err and "OverflowError" not in err
+    assert "shaketable-lab: error: LuGre friction with " + first in err
+    assert all(n in err for n in ("--sigma0", "--sigma1", "--viscous", "--fs"))
+    assert "sub-steps" in err and "budget" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_work_estimate_counts_samples_substeps_and_rows():
+    from shaketable_lab.friction import LuGre, Stribeck
+    from shaketable_lab.simulate import _check_work, lugre_substeps_per_sample, run_work_substeps
+
+    stiff = LuGre(bristle_stiffness_a_per_m=1e12)
+    n_sub = lugre_substeps_per_sample(stiff, 0.5291667, 1000.0)
+    assert n_sub > 1000
+    assert run_work_substeps(2000, [n_sub, 20, 1]) == 2000.0 * (n_sub + 21)
+    with pytest.raises(ValueError, match="sub-steps") as info:
+        simulate(periods=2, fs_hz=1000.0, friction=LuGre(viscous_a_s_per_m=1e9))
+    assert info.value.parameters[0] == "viscous_a_s_per_m"
+    # the budget is the one place the limit lives: lower it and a small batch is refused
+    batch = simulate_batch([0.0, 1.0], Stribeck(2.0, 3.0, 5e-3), periods=1, fs_hz=1000.0,
+                           stribeck_substeps=20)
+    assert batch.y.shape == (2, 1000)
+    os.environ[_validate.WORK_ENV] = str(2 * 1000 * 20 - 1)
+    try:
+        with pytest.raises(ValueError, match="stribeck_substeps") as info:
+            _check_work(batch.settings, batch.frictions, 20, None)
+        assert str(2 * 1000 * 20 - 1) in str(info.value) or "4e+04" in str(info.value)
+    finally:
+        del os.environ[_validate.WORK_ENV]
+    _check_work(batch.settings, batch.frictions, 20, None)  # within the default budget
+
+
+def test_a_bad_work_budget_variable_is_one_line(tmp_path):
+    proc = cli(tmp_path, "simulate", "--periods", "1", env={"SHAKETABLE_LAB_MAX_SUBSTEPS": "lots"})
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+    assert "SHAKETABLE_LAB_MAX_SUBSTEPS" in proc.stderr

@@ -243,3 +243,27 @@ def test_reading_a_folder_or_a_fifo_says_what_it_is(tmp_path):
         sio.read_record(tmp_path)
     with pytest.raises(ValueError, match="named pipe"):
         sio.read_record(tmp_path / "p")
+
+
+def test_a_loop_of_symbolic_links_is_refused_before_computing(tmp_path, monkeypatch):
+    os.symlink("loop2", tmp_path / "loop1")
+    os.symlink("loop1", tmp_path / "loop2")
+    with pytest.raises(ValueError, match="symbolic links"):
+        sio.check_output_path(tmp_path / "loop1", name="--csv")
+
+    def no_simulation(**kw):
+        raise AssertionError("the run was computed before the destination was checked")
+
+    monkeypatch.setattr(sys.modules["shaketable_lab.simulate"], "simulate", no_simulation)
+    status, out, err = run_inprocess("simulate", "--periods", "1", "--csv",
+                                     str(tmp_path / "loop1"))
+    assert status == 2 and out == ""
+    assert err.count("\n") == 1 and "loop1" in err and "symbolic links" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["loop1", "loop2"]
+
+
+def test_any_error_looking_the_destination_up_is_one_line(tmp_path):
+    (tmp_path / "plain").write_text("a file, not a folder\n")
+    err = one_error_line(cli(tmp_path, "simulate", "--periods", "1", "--csv", "plain/out.csv"))
+    assert "plain/out.csv" in err
+    assert (tmp_path / "plain").read_text() == "a file, not a folder\n"
