@@ -127,16 +127,25 @@ def test_static_lab_slider_changes_the_picture(site):
         img = lab.locator("img")
         page.wait_for_function("() => { const i = document.querySelector('#stl-lab-friction img');"
                                " return i && i.complete && i.naturalWidth > 0; }")
-        src0, shot0 = img.get_attribute("src"), img.screenshot()
+        src0, shot0, alt0 = img.get_attribute("src"), img.screenshot(), img.get_attribute("alt")
+        names = page.locator(".stl-fallback input[type=range]").evaluate_all(
+            "(es) => es.map((e) => e.getAttribute('aria-label'))")
+        assert len(names) == len(set(names)) == 4  # every slider of the page has its own name
         for axis in range(2):
             slider = lab.locator("input[type=range]").nth(axis)
             slider.evaluate("(e) => { e.value = String(Number(e.max)); "
                             "e.dispatchEvent(new Event('input', {bubbles: true})); }")
             page.wait_for_function("() => { const i = document.querySelector('#stl-lab-friction img');"
                                    " return i.complete && i.naturalWidth > 0; }")
-            src1, shot1 = img.get_attribute("src"), img.screenshot()
+            src1, shot1, alt1 = img.get_attribute("src"), img.screenshot(), img.get_attribute("alt")
             assert src1 != src0 and shot1 != shot0
-            src0, shot0 = src1, shot1
+            assert alt1 != alt0 and len(alt1.split()) >= 4  # the alt says what this frame shows
+            shown = slider.evaluate("(e) => e.parentElement.querySelector('.stl-value').textContent")
+            assert slider.get_attribute("aria-valuetext") == shown  # announced as shown, with unit
+            assert re.search(r"\d \S+$", shown), shown
+            src0, shot0, alt0 = src1, shot1, alt1
+        caption = lab.locator("[aria-live=polite]")
+        assert caption.count() == 1 and "4 A" in caption.inner_text()
         assert "4 A" in lab.inner_text()
         # the live widget is not on the page, the fallback is
         assert page.locator(".jupyter-widgets").count() == 0
