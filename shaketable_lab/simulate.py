@@ -41,7 +41,7 @@ keeps :math:`h\\,\\max(\\sqrt{\\sigma_0/K_f},\\,(2\\sigma_1+\\sigma_2)/K_f)`
 at or below :data:`LUGRE_STEP_FRACTION` (one sub-step at 10 kHz with the
 default parameters).  A stiff or strongly damped LuGre model needs many: a run
 whose sub-steps (:func:`run_work_substeps`) exceed the work budget
-(:func:`~shaketable_lab._validate.work_budget_substeps`) is refused before it
+(10^9 sub-steps, or the environment variable ``SHAKETABLE_LAB_MAX_SUBSTEPS``) is refused before it
 starts, as one beyond the memory budget is.
 """
 
@@ -534,7 +534,7 @@ def run_work_substeps(n_samples: float, substeps_per_row) -> float:
     Each sample of a row costs its sub-steps per sample (LuGre's
     :func:`lugre_substeps_per_sample` or ``lugre_substeps``, Stribeck's
     ``stribeck_substeps``; 1 for the exact laws).  Used to refuse a run beyond
-    the work budget (:func:`~shaketable_lab._validate.work_budget_substeps`)
+    the work budget (10^9 sub-steps, or the environment variable ``SHAKETABLE_LAB_MAX_SUBSTEPS``)
     before it starts.
 
     Parameters
