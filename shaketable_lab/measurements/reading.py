@@ -63,7 +63,11 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
     """
     path = str(path)
     if not os.path.isfile(path):
-        raise ValueError(f"{path}: {_not_a_file(path)}; give a measured record (a text or .mat file)")
+        from ..io import describe_path
+
+        what = describe_path(path)
+        raise ValueError(f"{path}: {'no such file' if what is None else what + ', not a file'}; "
+                         "give a measured record (a text or .mat file)")
     if time_unit is not None and time_unit not in TIME_UNITS:
         raise ValueError(f"time_unit must be one of s, ms, us, got {time_unit!r}")
     if fs_hz is not None:
@@ -105,22 +109,6 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
                          "given; drop --fs or check the time unit (--time-unit)")
     return Measurement(t, {n: data[:, j] for j, n in enumerate(names)}, float(fs), path, fmt,
                        t_col, t_unit, jitter, filled, removed, units, tuple(notes + more))
-
-
-def _not_a_file(path: str) -> str:
-    """What a path that is not a regular file is, in words (for the message)."""
-    import stat
-
-    try:
-        mode = os.stat(path).st_mode
-    except FileNotFoundError:
-        return "no such file"
-    except OSError as exc:
-        return f"cannot be opened ({exc.strerror})"
-    kinds = ((stat.S_ISDIR, "a folder, not a file"), (stat.S_ISCHR, "a character device, not a file"),
-             (stat.S_ISBLK, "a block device, not a file"), (stat.S_ISFIFO, "a named pipe (FIFO), not a file"),
-             (stat.S_ISSOCK, "a socket, not a file"))
-    return next((what for test, what in kinds if test(mode)), "not a regular file")
 
 
 def _time_unit_of(name: str):
