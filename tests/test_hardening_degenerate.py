@@ -53,7 +53,10 @@ def test_tune_refuses_a_table_that_never_moves(tmp_path):
 def test_api_tune_refuses_a_stuck_table_and_hosidf_cost_is_inf():
     with pytest.raises(ValueError, match="does not move"):
         tune_feedforward(friction=Coulomb(1e6), periods=3, coarse_points=3, refine_levels=0)
-    stuck = analyze_simulation(simulate(friction=Coulomb(1e6), periods=3))
+    run = simulate(friction=Coulomb(1e6), periods=3)
+    with pytest.raises(ValueError, match="y has no fundamental at f0 = 1 Hz"):
+        analyze_simulation(run)  # the API refuses by default, as the command line does
+    stuck = analyze_simulation(run, require_fundamental=False)
     assert not stuck.fundamental_detected
     assert hosidf_cost(stuck) == np.inf and hosidf_cost(stuck, method="sum") == np.inf
     with pytest.raises(ValueError, match="has no fundamental"):
@@ -78,7 +81,9 @@ def test_tune_leaves_out_the_gains_where_the_stage_sticks():
 def test_batch_rows_without_motion_have_infinite_cost():
     b = simulate_batch([0.0, 2.0], friction=[Coulomb(1e6), Coulomb(2.0)], periods=3,
                        store=("y",))
-    j = hosidf_cost(analyze_simulation(b))
+    with pytest.raises(ValueError, match=r"y\[0\] \(1 of 2 records\) has no fundamental"):
+        analyze_simulation(b)
+    j = hosidf_cost(analyze_simulation(b, require_fundamental=False))
     assert j[0] == np.inf and np.isfinite(j[1])
 
 
@@ -100,8 +105,21 @@ def test_analyze_refuses_degenerate_columns(tmp_path, column, values, words):
 
 def test_a_round_off_fundamental_is_not_a_signal():
     y = np.full(T.size, 0.0123) + 1e-17 * np.sin(2 * np.pi * T)
-    a = analyze_harmonics(R, y, fs_hz=FS, f0_hz=1.0)
+    with pytest.raises(ValueError, match="y has no fundamental"):
+        analyze_harmonics(R, y, fs_hz=FS, f0_hz=1.0)
+    a = analyze_harmonics(R, y, fs_hz=FS, f0_hz=1.0, require_fundamental=False)
     assert not a.fundamental_detected and hosidf_cost(a) == np.inf
+
+
+@pytest.mark.parametrize("y", [np.zeros(T.size), np.full(T.size, 0.0123),
+                               1e-3 * np.random.default_rng(5).uniform(-1, 1, T.size)],
+                         ids=["zero", "constant", "noise only"])
+def test_analyze_harmonics_refuses_an_output_without_a_fundamental(y):
+    # issue 12: an all-zero output gave J = 0; the API raises ValueError as the CLI refuses
+    with pytest.raises(ValueError, match="y has no fundamental.*the stage does not move"):
+        analyze_harmonics(R, y, fs_hz=FS, f0_hz=1.0)
+    with pytest.raises(TypeError, match="require_fundamental"):
+        analyze_harmonics(R, R, fs_hz=FS, f0_hz=1.0, require_fundamental="no")
 
 
 def test_analyze_harmonics_refuses_an_input_without_a_fundamental():

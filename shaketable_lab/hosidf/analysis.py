@@ -269,7 +269,8 @@ def _check_input_is_sinusoid(U: np.ndarray, tolerance: float = 0.01) -> None:
 def analyze_harmonics(u, y, *, fs_hz: float, f0_hz: float, harmonics: int = 10,
                       skip_periods: int = 1, eta: float = 0.95,
                       floor_ratio: float = DEFAULT_FLOOR_RATIO, t0_s: float = 0.0,
-                      check_input: bool = True) -> HarmonicAnalysis:
+                      check_input: bool = True,
+                      require_fundamental: bool = True) -> HarmonicAnalysis:
     """Estimate HOSIDFs and their statistics from input and output records.
 
     Parameters
@@ -294,6 +295,13 @@ def analyze_harmonics(u, y, *, fs_hz: float, f0_hz: float, harmonics: int = 10,
         Time of the first sample, s (phases are referred to t = 0).
     check_input : bool
         Warn (:class:`NotASinusoidWarning`) when u is not a clean sinusoid.
+    require_fundamental : bool
+        Refuse an output without a fundamental (default ``True``): a zero,
+        constant or noise-only y, a table that does not move, whose
+        H_k and costs would mean nothing.  ``False`` keeps such records and
+        marks them in :attr:`HarmonicAnalysis.fundamental_detected` (for a
+        batch of which some runs may not move, such as a tuning grid, or for
+        records that are noise by design).
 
     Returns
     -------
@@ -303,11 +311,12 @@ def analyze_harmonics(u, y, *, fs_hz: float, f0_hz: float, harmonics: int = 10,
     ------
     ValueError
         For mismatched or non-finite records, fewer than 2 periods, a
-        non-integer fs/f0, K outside 2…fs/(2f0), η outside (0, 1), or an
-        input without a component at f0 (constant or zero).
+        non-integer fs/f0, K outside 2…fs/(2f0), η outside (0, 1), an
+        input without a component at f0 (constant or zero), or (with
+        ``require_fundamental``) an output without one.
     TypeError
         For records that are not real numbers (complex, strings) or a
-        ``check_input`` that is not ``True``/``False``.
+        ``check_input`` or ``require_fundamental`` that is not ``True``/``False``.
 
     Examples
     --------
@@ -328,6 +337,7 @@ def analyze_harmonics(u, y, *, fs_hz: float, f0_hz: float, harmonics: int = 10,
         raise ValueError(f"harmonics = {K} at f0 = {f0_hz:g} Hz reaches the Nyquist limit "
                          f"fs/2 = {fs_hz / 2:g} Hz: K·f0 must stay below it")
     check_input = _validate.boolean("check_input", check_input)
+    require_fundamental = _validate.boolean("require_fundamental", require_fundamental)
     u = _validate.real_array("u", u)
     y = _validate.real_array("y", y)
     if u.ndim != 1 or y.shape[-1] != u.size:
@@ -353,18 +363,40 @@ def analyze_harmonics(u, y, *, fs_hz: float, f0_hz: float, harmonics: int = 10,
     _check_input_has_fundamental(U.mean(axis=-2))
     if check_input:
         _check_input_is_sinusoid(U.mean(axis=-2))
-    return HarmonicAnalysis(f0_hz, fs_hz, np.arange(K + 1), N, eta, floor_ratio, U, Y)
+    analysis = HarmonicAnalysis(f0_hz, fs_hz, np.arange(K + 1), N, eta, floor_ratio, U, Y)
+    if require_fundamental:
+        _require_fundamental(analysis)
+    return analysis
+
+
+def _require_fundamental(analysis: HarmonicAnalysis) -> None:
+    """`check_fundamental` on a record, or on the first record of a batch that has none."""
+    detected = np.asarray(analysis.fundamental_detected)
+    if bool(np.all(detected)):
+        return
+    if analysis.Y.ndim == 1:
+        check_fundamental(analysis, name="y")
+    missing = np.argwhere(~detected)
+    index = tuple(int(i) for i in missing[0])
+    one = HarmonicAnalysis(analysis.f0_hz, analysis.fs_hz, analysis.k, analysis.n_periods,
+                           analysis.eta, analysis.floor_ratio,
+                           np.broadcast_to(analysis.input_periods,
+                                           analysis.output_periods.shape)[index],
+                           analysis.output_periods[index])
+    check_fundamental(one, name=f"y[{', '.join(map(str, index))}] ({missing.shape[0]} of "
+                                f"{int(np.prod(analysis.Y.shape[:-1]))} records)")
 
 
 def analyze_simulation(result, *, harmonics: int = 10, skip_periods: int = 1,
-                       eta: float = 0.95, floor_ratio: float = DEFAULT_FLOOR_RATIO) -> HarmonicAnalysis:
+                       eta: float = 0.95, floor_ratio: float = DEFAULT_FLOOR_RATIO,
+                       require_fundamental: bool = True) -> HarmonicAnalysis:
     """HOSIDF analysis of a simulation (or a batch): input r, output the measured y.
 
     Parameters
     ----------
     result : SimulationResult or BatchResult
         From :func:`shaketable_lab.simulate.simulate` or ``simulate_batch``.
-    harmonics, skip_periods, eta, floor_ratio
+    harmonics, skip_periods, eta, floor_ratio, require_fundamental
         As for :func:`analyze_harmonics`.
 
     Returns
@@ -382,4 +414,4 @@ def analyze_simulation(result, *, harmonics: int = 10, skip_periods: int = 1,
         raise ValueError("the batch did not store y; run simulate_batch with 'y' in store")
     return analyze_harmonics(result.r, result.y, fs_hz=result.settings.fs_hz, f0_hz=f0,
                              harmonics=harmonics, skip_periods=skip_periods, eta=eta,
-                             floor_ratio=floor_ratio)
+                             floor_ratio=floor_ratio, require_fundamental=require_fundamental)

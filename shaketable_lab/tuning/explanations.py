@@ -197,7 +197,8 @@ def feedforward_residual(result: SimulationResult, *, harmonics: int = 10,
     f_tilde = 0.5 * (i[:-2] + i[1:-1]) - acc
     mismatch = np.r_[0.0, result.ff_gain * 0.5 * (sign[:-2] + sign[1:-1]) - f_tilde, 0.0]
     kw = dict(fs_hz=fs, f0_hz=s.f0_hz, harmonics=harmonics, skip_periods=skip_periods, eta=eta)
-    D = analyze_harmonics(result.r, mismatch, check_input=False, **kw)
+    # the mismatch is zero where the FF matches the friction exactly: no fundamental required
+    D = analyze_harmonics(result.r, mismatch, check_input=False, require_fundamental=False, **kw)
     Y = analyze_harmonics(result.r, result.y, **kw)
     Ps = theory.process_sensitivity(D.k * s.f0_hz, s.gains)
     periods = cut_periods(mismatch, fs, s.f0_hz, skip_periods)
@@ -245,7 +246,7 @@ def cost_shape_rows(ff_gains, *, harmonics: int = 10, eta: float = 0.95, **simul
         raise ValueError("cost_shape_rows sets ff_gains and store itself")
     ff = np.atleast_1d(np.asarray(ff_gains, dtype=float))
     batch = simulate_batch(ff, store=("y",), **simulation)
-    a = analyze_simulation(batch, harmonics=harmonics, eta=eta)
+    a = analyze_simulation(batch, harmonics=harmonics, eta=eta, require_fundamental=False)
     j_sum = np.atleast_1d(hosidf_cost(a, method="sum"))
     j_paper = np.atleast_1d(hosidf_cost(a))
     friction = simulation.get("friction") or Coulomb(2.0)

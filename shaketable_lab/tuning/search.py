@@ -258,7 +258,7 @@ def batch_costs(ff_gains, *, method: str = "paper", harmonics: int = 10, eta: fl
     """
     batch = simulate_batch(ff_gains, store=("y",), **simulation)
     analysis = analyze_simulation(batch, harmonics=harmonics, skip_periods=skip_periods,
-                                  eta=eta, floor_ratio=floor_ratio)
+                                  eta=eta, floor_ratio=floor_ratio, require_fundamental=False)
     cost = np.atleast_1d(hosidf_cost(analysis, method=method))  # inf: the stage is stuck
     # the output is the table's position, in the reference's units: one that follows less
     # than MIN_MOTION_RATIO of the reference does not move either

@@ -292,7 +292,8 @@ class LabModel:
         """The FF = 0 run and its analysis (cached for the last few settings)."""
         def compute(s):
             off = simulate(ff_gain=0.0, **s.simulation_kwargs())
-            return off, analyze_simulation(off, harmonics=s.harmonics, eta=s.eta)
+            return off, analyze_simulation(off, harmonics=s.harmonics, eta=s.eta,
+                                           require_fundamental=False)  # stage_moves tells
 
         return self._cached(self._baselines, compute)
 
@@ -301,7 +302,8 @@ class LabModel:
         def compute(s):
             grid = np.linspace(0.0, s.ff_max, s.curve_points)
             batch = simulate_batch(grid, store=("y",), **s.simulation_kwargs())
-            a = analyze_simulation(batch, harmonics=s.harmonics, eta=s.eta)
+            a = analyze_simulation(batch, harmonics=s.harmonics, eta=s.eta,
+                                   require_fundamental=False)
             with np.errstate(all="ignore"):
                 cost = np.atleast_1d(np.asarray(hosidf_cost(a), dtype=float))
             return grid, cost
@@ -323,7 +325,7 @@ class LabModel:
         s = self.settings
         off, a_off = self.baseline()
         on = simulate(ff_gain=ff_gain, **s.simulation_kwargs())
-        a_on = analyze_simulation(on, harmonics=s.harmonics, eta=s.eta)
+        a_on = analyze_simulation(on, harmonics=s.harmonics, eta=s.eta, require_fundamental=False)
         grid, curve = self.cost_curve() if with_curve else (None, None)
         sig = tuple(int(k) for k in np.nonzero(a_on.significant[2:])[0] + 2)
         with np.errstate(all="ignore"):
