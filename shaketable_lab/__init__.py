@@ -7,22 +7,73 @@ import one way::
     plant, friction, signals -> control_design -> simulate -> hosidf -> tuning
         -> paper (reproduction), figures, widgets, cli
 
-``import shaketable_lab`` loads neither numba (the simulator's compiled
-kernel, loaded on the first run), matplotlib (:mod:`shaketable_lab.figures`)
-nor ipywidgets (:mod:`shaketable_lab.widgets`).
+``import shaketable_lab`` loads nothing heavy: the names below are imported
+from their modules on first use.  numba (the simulator's compiled kernel)
+loads on the first run, matplotlib with :mod:`shaketable_lab.figures`,
+ipywidgets with :mod:`shaketable_lab.widgets`.
 """
 
-from .control_design import PAPER_GAINS, PDGains, design_pd
-from .friction import Coulomb, Friction, LuGre, NoFriction, Stribeck, Viscous
-from .plant import PAPER_PLANT, PlantParameters
-from .signals import SampledReference, SineReference
-from .simulate import simulate, simulate_batch
-from .tables import SHAKE_TABLE_II
+from __future__ import annotations
+
+import importlib
+import sys
+import types
 
 __version__ = "0.1.0"
+
+# name -> module that owns it; imported on first use (PEP 562), so that ``import shaketable_lab``
+# (and the command line's signal handling in ``__main__``) loads nothing heavy, not even numpy
+_EXPORTS = {
+    "PAPER_GAINS": "control_design", "PDGains": "control_design", "design_pd": "control_design",
+    "Coulomb": "friction", "Friction": "friction", "LuGre": "friction",
+    "NoFriction": "friction", "Stribeck": "friction", "Viscous": "friction",
+    "PAPER_PLANT": "plant", "PlantParameters": "plant",
+    "SampledReference": "signals", "SineReference": "signals",
+    "simulate": "simulate", "simulate_batch": "simulate",
+    "SHAKE_TABLE_II": "tables",
+}
 
 __all__ = [
     "PAPER_GAINS", "PAPER_PLANT", "PDGains", "PlantParameters", "design_pd",
     "Coulomb", "Friction", "LuGre", "NoFriction", "Stribeck", "Viscous", "SHAKE_TABLE_II",
     "SampledReference", "SineReference", "simulate", "simulate_batch", "__version__",
 ]
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (a few ms)
+if TYPE_CHECKING:  # what type checkers and IDEs see; at run time __getattr__ loads these
+    from .control_design import PAPER_GAINS, PDGains, design_pd
+    from .friction import Coulomb, Friction, LuGre, NoFriction, Stribeck, Viscous
+    from .plant import PAPER_PLANT, PlantParameters
+    from .signals import SampledReference, SineReference
+    from .simulate import simulate, simulate_batch
+    from .tables import SHAKE_TABLE_II
+
+
+def __getattr__(name: str):
+    owner = _EXPORTS.get(name)
+    if owner is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{owner}", __name__), name)
+    globals()[name] = value  # later lookups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_EXPORTS))
+
+
+class _Package(types.ModuleType):
+    """The package's module type: a submodule bound on it keeps the name a function owns.
+
+    The import system binds ``shaketable_lab.simulate`` (the module) on the
+    package once it is imported; the eager ``from .simulate import simulate``
+    used to rebind the name to the function, and this keeps that meaning.
+    """
+
+    def __setattr__(self, name, value):
+        if isinstance(value, types.ModuleType) and _EXPORTS.get(name) == name:
+            value = getattr(value, name)
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package

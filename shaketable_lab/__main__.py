@@ -1,5 +1,9 @@
-"""``python -m shaketable_lab`` runs the command line.
+"""``python -m shaketable_lab`` and the ``shaketable-lab`` console script run the command line.
 
+Both enter through :func:`_entry` (the console script is
+``shaketable_lab.__main__:_entry``), and ``import shaketable_lab`` loads
+nothing heavy (its names are imported on first use), so this module's
+handling is in place within microseconds of the interpreter's start.
 A signal that arrives while the command line is still being imported gets
 the same one line and exit status as one during the run (130 for SIGINT,
 143 for SIGTERM, 129 for SIGHUP), not a traceback or a silent death: the

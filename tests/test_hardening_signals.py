@@ -60,20 +60,20 @@ def test_the_handler_is_restored_after_main():
     assert signal.getsignal(signal.SIGTERM) is before
 
 
-# The child imports the package, then, through an import hook, sends itself the signal while
-# ``python -m shaketable_lab`` is importing the command line (``shaketable_lab.cli``): the moment
-# before main() installs its own handling.  (A signal during the package's own import, before
-# ``__main__`` runs at all, is outside what ``__main__`` can catch.)
+# The child, through an import hook, sends itself the signal while ``python -m shaketable_lab``
+# is importing what it needs: the command line (``shaketable_lab.cli``), the moment before main()
+# installs its own handling, or numpy, the first heavy import.  The package itself imports
+# nothing before ``__main__`` has installed its handler (its names load on first use).
 _SIGNAL_DURING_IMPORT = """
 import os, runpy, signal, sys
-import shaketable_lab
 
 SIGNAL = getattr(signal, sys.argv[1])
+MODULE = sys.argv[2]
 
 
 class SignalOnImport:
     def find_spec(self, name, path=None, target=None):
-        if name == "shaketable_lab.cli":
+        if name == MODULE:
             sys.meta_path.remove(self)
             os.kill(os.getpid(), SIGNAL)
             for _ in range(1000):  # the handler runs between bytecodes, here
@@ -86,16 +86,34 @@ runpy.run_module("shaketable_lab", run_name="__main__", alter_sys=True)
 """
 
 
+@pytest.mark.parametrize("module", ["shaketable_lab.cli", "numpy"])
 @pytest.mark.parametrize("sig, status, line", [
     ("SIGTERM", 143, "shaketable-lab: stopped by SIGTERM\n"),
     ("SIGINT", 130, "shaketable-lab: interrupted\n")])
-def test_a_signal_while_the_command_line_is_imported_is_one_line(tmp_path, sig, status, line):
-    proc = subprocess.run([sys.executable, "-c", _SIGNAL_DURING_IMPORT, sig], cwd=tmp_path,
+def test_a_signal_while_the_command_line_is_imported_is_one_line(tmp_path, sig, status, line,
+                                                                  module):
+    proc = subprocess.run([sys.executable, "-c", _SIGNAL_DURING_IMPORT, sig, module],
+                          cwd=tmp_path,
                           capture_output=True, text=True, timeout=120,
                           preexec_fn=_default_signals)
     assert proc.returncode == status, proc.stderr
     assert proc.stderr == line and proc.stdout == ""
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_package_and_the_entry_point_import_nothing_before_the_handler():
+    # the console script is __main__:_entry, and the package loads its names on first use:
+    # between the interpreter's start and the handler only `signal` is imported
+    from importlib.metadata import entry_points
+
+    (script,) = [e for e in entry_points(group="console_scripts") if e.name == "shaketable-lab"]
+    assert script.value == "shaketable_lab.__main__:_entry"
+    code = ("import sys; before = set(sys.modules); import shaketable_lab.__main__; "
+            "print(sorted(m for m in set(sys.modules) - before if not m.startswith('shaketable_lab')))")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "['signal']"
 
 
 def test_the_command_line_module_imports_nothing_heavy():
