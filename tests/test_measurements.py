@@ -281,7 +281,9 @@ def test_clean_record_has_no_warnings(tmp_path):
     for key in ("file", "f0_hz", "fs_hz", "estimator", "dc", "noise_floor", "window", "units",
                 "harmonics_in_cost", "n_harmonics_in_cost", "input_dc"):
         assert key in d
-    assert d["window"] == {"t_start_s": 0.5, "periods": 5, "samples": 2500, "duration_s": 2.5}
+    # the start is the fitted grid's, t0 + offset + n·step: equal to 0.5 s up to round-off
+    assert d["window"] == {"t_start_s": pytest.approx(0.5, abs=1e-12), "periods": 5,
+                           "samples": 2500, "duration_s": 2.5}
 
 
 def test_drift_warning_and_detrend(tmp_path):

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import _validate
-from .harmonics import _robust_noise, estimate_frequency, harmonic_least_squares
+from .harmonics import _robust_noise, estimate_frequency, harmonic_least_squares, sine_fit
 from .record import Measurement
 
 if TYPE_CHECKING:  # annotations only (hosidf is imported on use)
@@ -198,7 +198,7 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
                          f"fs/2 = {fs / 2:.6g} Hz of {m.path}: K·f0 must stay below it")
     in_name, out_name = m.resolve(input), m.resolve(output)
     u = m.columns[in_name]
-    y = m.columns[out_name] * scale
+    y = m.columns[out_name] if scale == 1.0 else m.columns[out_name] * scale
     for name, column, values in (("input", in_name, u), ("output", out_name, y)):
         peak = float(np.max(np.abs(values))) if values.size else 0.0
         if not peak <= 1e150:  # squares (variances, least squares) must stay finite
@@ -247,19 +247,18 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
                          "computed; is it the excitation?")
     f_est, amp_in, dc_in = estimate_frequency(u[sel], fs)
     duration = N * T0
-    tt = t[sel] - t[sel][0]
-    w = 2 * np.pi * f_est
-    A = np.vstack([np.ones(tt.size), np.cos(w * tt), np.sin(w * tt)])
-    resid = u[sel] - np.linalg.solve(A @ A.T, A @ u[sel]) @ A
+    n_sel = edges[-1] - edges[0]
+    _, resid = sine_fit(u[sel], 2 * np.pi * f_est / fs, residual=True)
     noise_in = _robust_noise(resid)
     # what the record resolves: 3 sigma of the Cramer-Rao bound, or a 1e-4 cycle slip
-    crlb = np.sqrt(24.0) * noise_in / (2 * np.pi * max(amp_in, 1e-300) * duration * np.sqrt(tt.size))
+    crlb = np.sqrt(24.0) * noise_in / (2 * np.pi * max(amp_in, 1e-300) * duration * np.sqrt(n_sel))
     resolution = float(max(3 * crlb, 1e-4 / duration, 1e-9 * f0_hz))
     if abs(f_est - f0_hz) > resolution:
         warn("f0_mismatch", f"the input column {in_name!r} oscillates at {f_est:.6g} Hz, not at "
              f"--f0 {f0_hz:g} Hz: the difference exceeds what {duration:.4g} s resolve "
              f"({resolution:.2g} Hz); the harmonic bins leak")
-    excess = np.sqrt(max(float(np.mean(resid ** 2)) - noise_in ** 2, 0.0))
+    excess = np.sqrt(max(float(np.dot(resid, resid)) / resid.size - noise_in ** 2, 0.0))
+    del resid
     distortion = float(excess / (amp_in / np.sqrt(2))) if amp_in > 0 else float("inf")
     if distortion > 0.01:
         warn("input_not_sinusoid", f"column {in_name!r}: the input is not a clean sinusoid at "
@@ -285,7 +284,7 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
             analysis = analyze_harmonics(u[start:start + N * P], y[start:start + N * P],
                                          fs_hz=fs_grid, f0_hz=f0_hz, harmonics=K,
                                          skip_periods=0, eta=eta, t0_s=float(t[start]),
-                                         check_input=False)
+                                         check_input=False, require_fundamental=False)
         estimator, used = "dft", N * P
     else:
         if N < 2:  # pragma: no cover - checked above

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["estimate_frequency", "harmonic_least_squares"]
+__all__ = ["estimate_frequency", "sine_fit", "harmonic_least_squares"]
 
 
 def estimate_frequency(u, fs_hz: float) -> tuple:
@@ -65,10 +65,64 @@ def estimate_frequency(u, fs_hz: float) -> tuple:
         deriv = n * tt * (-coef[1] * sw + coef[2] * cw)
         res = ub - (coef[0] + coef[1] * cw + coef[2] * sw)
         w += _solve(np.vstack([ones, cw, sw, deriv]), res)[3]
-    phase = w * (np.arange(n) - mid)
-    cw, sw = np.cos(phase), np.sin(phase)
-    coef = _solve(np.vstack([np.ones(n), cw, sw]), u)
+    coef, _ = sine_fit(u, w)
     return float(w * fs_hz / (2 * np.pi)), float(np.hypot(coef[1], coef[2])), float(coef[0])
+
+
+_CHUNK = 1 << 18
+"""Samples per chunk of :func:`sine_fit`: its temporaries stay at a few MB on any record."""
+
+
+def _chunk_regressors(start: int, stop: int, w: float, mid: float) -> np.ndarray:
+    phase = w * (np.arange(start, stop) - mid)
+    return np.vstack([np.ones(stop - start), np.cos(phase), np.sin(phase)])
+
+
+def sine_fit(u, w: float, *, residual: bool = False) -> tuple:
+    """Least-squares fit of :math:`c + a\\cos w n' + b\\sin w n'` at a known frequency, in chunks.
+
+    :math:`n' = n - (N-1)/2` is the centred sample index.  The normal equations
+    are summed over chunks of :data:`_CHUNK` samples, so a record of any length
+    needs no regressor matrix of its own size.
+
+    Parameters
+    ----------
+    u : array_like, shape (N,)
+        Samples.
+    w : float
+        Frequency, rad/sample.
+    residual : bool
+        Also return the residual :math:`u - \\hat u` (one array of N samples).
+
+    Returns
+    -------
+    tuple
+        ``(coef, residual)``: ``coef = (c, a, b)`` and the residual, or None.
+
+    Examples
+    --------
+    >>> phase = 0.1 * (np.arange(1000) - 499.5)
+    >>> coef, res = sine_fit(1.5 + 2 * np.cos(phase) + 0.5 * np.sin(phase), 0.1, residual=True)
+    >>> np.round(coef, 9).tolist(), bool(np.max(np.abs(res)) < 1e-9)  # (c, a, b)
+    ([1.5, 2.0, 0.5], True)
+    """
+    u = np.asarray(u, float)
+    n, mid = u.size, (u.size - 1) / 2
+    gram, rhs = np.zeros((3, 3)), np.zeros(3)
+    for start in range(0, n, _CHUNK):
+        stop = min(start + _CHUNK, n)
+        A = _chunk_regressors(start, stop, w, mid)
+        gram += A @ A.T
+        rhs += A @ u[start:stop]
+    coef = np.linalg.solve(gram, rhs)
+    if not residual:
+        return coef, None
+    out = np.empty(n)
+    for start in range(0, n, _CHUNK):
+        stop = min(start + _CHUNK, n)
+        np.subtract(u[start:stop], coef @ _chunk_regressors(start, stop, w, mid),
+                    out=out[start:stop])
+    return coef, out
 
 
 def _solve(A, b):
@@ -123,5 +177,8 @@ def harmonic_least_squares(x, t_s, *, f0_hz: float, harmonics: int, t_start_s: f
 
 
 def _robust_noise(x) -> float:
+    """White-noise σ from the median absolute deviation of first differences (in place)."""
     d = np.diff(np.asarray(x, float))
-    return float(1.4826 * np.median(np.abs(d - np.median(d))) / np.sqrt(2.0))
+    d -= np.median(d)
+    np.abs(d, out=d)
+    return float(1.4826 * np.median(d, overwrite_input=True) / np.sqrt(2.0))

@@ -10,6 +10,7 @@ imported only when a text or a MATLAB file is read.
 
 from __future__ import annotations
 
+import ctypes
 import os
 import re
 
@@ -388,6 +389,20 @@ class _LineNumbers:
 _BLOCK_BYTES = 1 << 22  # pyarrow's streaming block, bytes of text
 
 
+def _return_freed_heap() -> None:
+    """Give the C heap's freed pages back to the system, where the C library can (glibc).
+
+    pyarrow's reader threads parse in heap arenas of their own, which glibc
+    keeps after the blocks are freed (about 160 MB for a 240 MB file); without
+    this the analysis that follows would add its temporaries on top.
+    """
+    try:
+        trim = ctypes.CDLL(None).malloc_trim
+    except (OSError, AttributeError):  # not glibc: nothing to do
+        return
+    trim(0)
+
+
 def _read_pyarrow(path, offset, sep, n_columns, j_time, dropped):
     """Parse a plain separated body with pyarrow's streaming CSV reader, or None.
 
@@ -451,6 +466,7 @@ def _read_pyarrow(path, offset, sep, n_columns, j_time, dropped):
                     rows += n
     except (pa.ArrowException, ValueError, OSError):  # the C engine explains the defect
         return None
+    _return_freed_heap()
     if not clean:
         return None
     if rows == 0:
