@@ -351,20 +351,35 @@ def memory_budget_bytes() -> int:
     ValueError
         If the environment variable is set but is not a size.
     """
-    text = os.environ.get(MEMORY_ENV, "").strip()
-    if not text:
-        return int(MEMORY_FRACTION * _available_bytes())
+    value = _budget_from_env(MEMORY_ENV, _size_bytes, "a size such as 2G, 500M or 1000000 (bytes)")
+    return int(MEMORY_FRACTION * _available_bytes()) if value is None else int(value)
+
+
+def _size_bytes(text: str) -> float:
+    """``2G``, ``500MiB``, ``1000000`` → bytes (ValueError if it is not a size)."""
     number, suffix = text.upper().rstrip("IB") or "0", ""
     if number and number[-1] in _SUFFIX:
         number, suffix = number[:-1], number[-1]
+    return float(number) * _SUFFIX[suffix]
+
+
+def _budget_from_env(name: str, parse, expected: str) -> float | None:
+    """The positive finite number the environment variable ``name`` sets, or None if it is unset.
+
+    ``parse`` turns its text into a number (raising ValueError if it cannot);
+    ``expected`` says, for the message, what the variable must hold.
+    """
+    text = os.environ.get(name, "").strip()
+    if not text:
+        return None
     try:
-        value = float(number) * _SUFFIX[suffix]
+        value = parse(text)
     except ValueError:
         value = float("nan")
     if not math.isfinite(value) or value <= 0:
-        raise ParameterError(f"the environment variable {{0}} must be a size such as 2G, 500M "
-                             f"or 1000000 (bytes), got {show(text)}", MEMORY_ENV)
-    return int(value)
+        raise ParameterError(f"the environment variable {{0}} must be {expected}, got {show(text)}",
+                             name)
+    return value
 
 
 def format_bytes(n: float) -> str:
@@ -420,17 +435,8 @@ def work_budget_substeps() -> float:
     ValueError
         If the environment variable is set but is not a positive number.
     """
-    text = os.environ.get(WORK_ENV, "").strip()
-    if not text:
-        return WORK_BUDGET_SUBSTEPS
-    try:
-        value = float(text)
-    except ValueError:
-        value = float("nan")
-    if not math.isfinite(value) or value <= 0:
-        raise ParameterError(f"the environment variable {{0}} must be a positive number of "
-                             f"sub-steps such as 1e9, got {show(text)}", WORK_ENV)
-    return value
+    value = _budget_from_env(WORK_ENV, float, "a positive number of sub-steps such as 1e9")
+    return WORK_BUDGET_SUBSTEPS if value is None else value
 
 
 def check_work(estimate_substeps: float, what: str, *names: str) -> None:

@@ -115,16 +115,11 @@ _NPTS_DT = [
 
 
 def _read_text(path) -> tuple[str, str]:
-    path = str(path)
-    p = Path(path)
-    if p.is_dir():
-        raise ValueError(f"{path}: is a folder, not a file")
-    if not p.exists():
-        raise ValueError(f"{path}: no such file")
-    if not p.is_file():
-        raise ValueError(f"{path}: is not a regular file")
+    from .io import check_input_file
+
+    path = check_input_file(str(path), "a ground-motion record (a PEER .AT2 or a text file)")
     try:
-        return path, p.read_text(encoding="utf-8-sig", errors="strict")
+        return path, Path(path).read_text(encoding="utf-8-sig", errors="strict")
     except (OSError, UnicodeDecodeError) as exc:
         raise ValueError(f"{path}: cannot be read as text ({exc})") from None
 

@@ -26,7 +26,7 @@ _EPOCH_S = 1e6
 """A first time stamp beyond this (11.6 days) is a clock time: ``t`` is referred to it."""
 
 __all__ = ["Record", "read_record", "write_record", "write_csv", "write_simulation_csv",
-           "check_output_path", "describe_path"]
+           "check_output_path", "check_input_file", "describe_path"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,12 +93,7 @@ def read_record(path, *, uniform_rtol: float = 1e-4) -> Record:
         non-numeric, NaN or infinite value, fewer than 3 rows, or time
         stamps that are not increasing and uniform.
     """
-    path = str(path)
-    what = describe_path(path)
-    if what is not None:
-        raise ValueError(f"{path}: is {what}, not a CSV file")
-    if not os.path.isfile(path):
-        raise ValueError(f"{path}: no such file")
+    path = check_input_file(path, "a CSV file")
     try:
         with open(path, newline="", encoding="utf-8") as fh:
             reader = csv.reader(fh)
@@ -156,6 +151,36 @@ def _is_number(text: str) -> bool:
     except ValueError:
         return False
     return True
+
+
+def check_input_file(path, kind: str = "a file") -> str:
+    """The path of a file to read, or one sentence saying why it cannot be read.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file (a symbolic link to a regular file is followed).
+    kind : str
+        What it should be, for the message (``"a CSV file"``, say).
+
+    Returns
+    -------
+    str
+        ``path`` as a string.
+
+    Raises
+    ------
+    ValueError
+        ``"<path>: is a folder, not a CSV file"`` (a device, a FIFO, a link to
+        nothing: see :func:`describe_path`) or ``"<path>: no such file"``.
+    """
+    path = os.fspath(path)
+    what = describe_path(path)
+    if what is not None:
+        raise ValueError(f"{path}: is {what}, not {kind}")
+    if not os.path.isfile(path):
+        raise ValueError(f"{path}: no such file")
+    return path
 
 
 def describe_path(path) -> str | None:

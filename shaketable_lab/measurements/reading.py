@@ -62,13 +62,9 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
     ValueError
         One sentence naming the file, and the line and column where there is one.
     """
-    path = str(path)
-    if not os.path.isfile(path):
-        from ..io import describe_path
+    from ..io import check_input_file
 
-        what = describe_path(path)
-        raise ValueError(f"{path}: {'no such file' if what is None else what + ', not a file'}; "
-                         "give a measured record (a text or .mat file)")
+    path = check_input_file(str(path), "a file (a measured record: a text or .mat file)")
     if time_unit is not None and time_unit not in TIME_UNITS:
         raise ValueError(f"time_unit must be one of s, ms, us, got {time_unit!r}")
     if fs_hz is not None:

@@ -241,14 +241,9 @@ def read_manifest(path) -> list:
     """
     import csv
 
-    from ..io import describe_path
+    from ..io import check_input_file
 
-    path = str(path)
-    what = describe_path(path)
-    if what is not None:
-        raise ValueError(f"{path}: is {what}, not a manifest file (a CSV with columns file,ff)")
-    if not os.path.isfile(path):
-        raise ValueError(f"{path}: no such file")
+    path = check_input_file(str(path), "a manifest file (a CSV with columns file,ff)")
     with open(path, newline="", encoding="utf-8-sig") as fh:
         rows = list(csv.DictReader(fh))
     if not rows or not {"file", "ff"} <= {k.strip().lower() for k in rows[0]}:
