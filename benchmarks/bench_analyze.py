@@ -1,6 +1,7 @@
 """Time ``shaketable-lab analyze`` of a 60 s, 10 kHz record (about 23 MB of CSV).
 
-Run: ``python benchmarks/bench_analyze.py`` (writes a temporary file, prints a table).
+Run: ``python benchmarks/bench_analyze.py [--readme]`` (writes temporary files, prints a table;
+``--readme`` also writes it into README.md); ``benchmarks/run.py`` runs it too.
 
 Three timings, interleaved so a busy machine slows them alike, medians over the repeats:
 
@@ -17,6 +18,7 @@ and the peak resident memory of the whole command on a record ten times longer (
 
 from __future__ import annotations
 
+import datetime
 import io
 import statistics
 import subprocess
@@ -124,8 +126,34 @@ def table(r: dict) -> str:
     ]))
 
 
-if __name__ == "__main__":
-    peak = memory()  # first: the children's peak is a maximum over all of them
+def run() -> str:
+    """Memory first (the children's peak is a maximum over all of them), then the timings:
+    the table with the date and the machine, as README.md shows it."""
+    from run import machine  # one description of the machine for every measured table
+
+    peak = memory()
     result = bench()
     result["memory"] = peak
-    print(table(result))
+    return (f"Measured {datetime.date.today().isoformat()} on {machine()} (shared, medians).\n\n"
+            + table(result))
+
+
+def main(argv=None) -> int:
+    import argparse
+
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--readme", action="store_true", help="write the table into README.md")
+    a = p.parse_args(argv)
+    text = run()
+    print(text)
+    if a.readme:
+        sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
+        from readme_block import write_block
+
+        write_block("analyze", text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    sys.exit(main())

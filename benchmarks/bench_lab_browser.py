@@ -22,7 +22,6 @@ from __future__ import annotations
 import argparse
 import datetime
 import json
-import re
 import shutil
 import statistics
 import sys
@@ -234,11 +233,10 @@ def main(argv=None) -> int:
     if a.json:
         Path(a.json).write_text(json.dumps(result, indent=1))
     if a.readme:
-        readme = ROOT / "README.md"
-        content = readme.read_text()
-        new = re.sub(r"<!-- lab-latency -->.*<!-- /lab-latency -->",
-                     "<!-- lab-latency -->\n" + text + "\n<!-- /lab-latency -->", content, flags=re.S)
-        readme.write_text(new)
+        sys.path.insert(0, str(ROOT / "tools"))
+        from readme_block import write_block
+
+        write_block("lab-latency", text)
     return 0
 
 

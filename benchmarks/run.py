@@ -12,13 +12,13 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import re
 import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
+import bench_analyze  # noqa: E402
 import bench_lab  # noqa: E402
 import bench_simulator  # noqa: E402
 
@@ -92,12 +92,14 @@ def main(argv=None) -> int:
     lab = lab_table(bench_lab.run())
     text = f"Measured on {machine()} (shared, medians).\n\n{sim}\n\n{lab}\n"
     print(text)
+    analyze = bench_analyze.run()
+    print(analyze)
     if a.readme:
-        readme = HERE.parent / "README.md"
-        content = readme.read_text()
-        new = re.sub(r"<!-- benchmark -->.*<!-- /benchmark -->",
-                     "<!-- benchmark -->\n" + text + "<!-- /benchmark -->", content, flags=re.S)
-        readme.write_text(new)
+        sys.path.insert(0, str(HERE.parent / "tools"))
+        from readme_block import write_block
+
+        write_block("benchmark", text)
+        write_block("analyze", analyze)
     return 0
 
 

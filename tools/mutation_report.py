@@ -106,13 +106,9 @@ def main(argv=None) -> int:
              f"({'met' if score >= GOAL else 'NOT met'}).")
     print(block)
     if a.readme:
-        readme = ROOT / "README.md"
-        body = readme.read_text()
-        new, n = re.subn(r"(<!-- mutation -->\n).*?(\n<!-- /mutation -->)",
-                         lambda m: m.group(1) + block + m.group(2), body, flags=re.S)
-        if n != 1:
-            raise SystemExit("README.md needs one <!-- mutation --> … <!-- /mutation --> block")
-        readme.write_text(new)
+        from readme_block import write_block
+
+        write_block("mutation", block)
     return 0
 
 
