@@ -15,8 +15,8 @@ import pytest
 
 import shaketable_lab
 
-PACKAGES = ("tuning", "hosidf", "reproduction")
-MODULES = ("simulate", "replay", "signals", "measurements.analysis", "measurements.record",
+PACKAGES = ("tuning", "hosidf", "reproduction", "replay")
+MODULES = ("simulate", "signals", "measurements.analysis", "measurements.record",
            "measurements.sweep")
 
 
