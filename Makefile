@@ -54,13 +54,18 @@ lab: $(STAMP)
 benchmark: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 
-# Mutation testing, on demand and not in CI (about an hour per thousand mutants on 2 cores):
-# mutmut over the core modules named in pyproject.toml's [tool.mutmut]; the score per module
-# goes into the README. `mutmut browse` shows the survivors; `mutmut run` resumes a stopped run.
+# Mutation testing, on demand (not in CI). SAMPLE=N checks a seeded uniform sample of N mutants
+# (all of them take hours on 2 cores); SAMPLE=0 checks every one. The first run only generates
+# the mutants and maps them to tests (its name pattern matches no mutant). Then the kernel's
+# hand mutations (tools/kernel_mutations.py), which mutmut cannot reach.
+SAMPLE ?= 800
+SEED ?= 1
 mutation: $(STAMP)
 	$(BIN)/python -m pip install --quiet "mutmut>=3.8,<4"
-	$(BIN)/mutmut run --max-children 2
-	$(BIN)/python tools/mutation_report.py --readme
+	$(BIN)/mutmut run --max-children 2 "shaketable_lab.no_such_module*"
+	$(BIN)/mutmut run --max-children 2 $$($(BIN)/python tools/mutation_report.py --sample $(SAMPLE) --seed $(SEED) --names)
+	$(BIN)/python tools/mutation_report.py --sample $(SAMPLE) --seed $(SEED) --readme
+	$(BIN)/python tools/kernel_mutations.py --readme
 
 clean:
 	rm -rf _build book/_offline

@@ -235,3 +235,23 @@ def test_open_loop_experiments_validate_their_input():
         breakaway_force([-1.0])
     with pytest.raises(TypeError, match="force"):
         run_open_loop(3.0, 1.0)
+
+
+@pytest.mark.parametrize("y", [0.0, 1e-6, 1e-3, 0.005, 0.0199999, 0.02, 0.1, 1.0, 50.0])
+def test_exponential_integrator_functions_against_their_definitions(y):
+    # phi_1 = (1 - e^-y)/y, phi_2 = (1 - phi_1)/y, phi_3 = (1/2 - phi_2)/y, with their limits
+    # 1, 1/2, 1/6 at y = 0; written here from the exact series sum_n (-y)^n / (n + k)! (30 terms:
+    # converges to round-off for y <= 1) and from expm1 for larger y, where cancellation is mild
+    from math import expm1, factorial
+
+    from shaketable_lab._kernel import _phi123
+
+    if y <= 1.0:
+        exact = [sum((-y) ** n / factorial(n + k) for n in range(30)) for k in (1, 2, 3)]
+    else:
+        p1 = -expm1(-y) / y
+        p2 = (1.0 - p1) / y
+        exact = [p1, p2, (0.5 - p2) / y]
+    # the kernel's Taylor branch (y < 0.02) is truncated after y^4: its error is below
+    # y^5/5! < 3e-11 at y = 0.02; the closed forms lose about eps/y^3 to cancellation at y = 0.02
+    assert np.allclose(_phi123(y), exact, rtol=2e-10, atol=0.0)

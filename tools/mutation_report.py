@@ -92,12 +92,52 @@ def _row(label: str, c: Counter) -> str:
             f"{100 * _score(c):.1f} % |")
 
 
+def sample(names, n: int, seed: int) -> list:
+    """A seeded uniform sample of ``n`` mutant names (without replacement), sorted."""
+    import numpy as np
+
+    names = sorted(names)
+    if n >= len(names):
+        return names
+    pick = np.random.default_rng(seed).choice(len(names), size=n, replace=False)
+    return sorted(names[i] for i in pick)
+
+
+def wilson_interval(killed: int, counted: int, z: float = 1.96) -> tuple[float, float]:
+    """The 95 % Wilson score interval of a kill rate measured on a sample."""
+    if counted == 0:
+        return float("nan"), float("nan")
+    p = killed / counted
+    centre = (p + z * z / (2 * counted)) / (1 + z * z / counted)
+    half = z * ((p * (1 - p) / counted + z * z / (4 * counted * counted)) ** 0.5) / (1 + z * z / counted)
+    return centre - half, centre + half
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--readme", action="store_true", help="write the table into README.md")
+    parser.add_argument("--sample", type=int, default=0, metavar="N",
+                        help="report on a seeded uniform sample of N mutants (0: all of them)")
+    parser.add_argument("--seed", type=int, default=1, help="seed of the sample (default 1)")
+    parser.add_argument("--names", action="store_true",
+                        help="print the sample's mutant names (for `mutmut run`) and stop")
     a = parser.parse_args(argv)
     found, equivalent = results(), equivalents()
+    if a.names:  # the sample's names, or every name without --sample
+        print("\n".join(sample(found, a.sample, a.seed) if a.sample else sorted(found)))
+        return 0
+    if a.sample:
+        chosen = sample(found, a.sample, a.seed)
+        total = len(found)
+        found = {name: found[name] for name in chosen}
     text, score = table(found, equivalent)
+    if a.sample:
+        c = Counter("equivalent" if name in equivalent else st for name, st in found.items())
+        killed = sum(c[s] for s in KILLED)
+        lo, hi = wilson_interval(killed, sum(c.values()) - c["equivalent"] - c["not checked"])
+        text = (f"A seeded uniform sample (seed {a.seed}) of {len(found)} of the {total} mutants; "
+                f"95 % interval of the score over all of them: {100 * lo:.1f}–{100 * hi:.1f} %.\n\n"
+                + text)
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from run import machine  # one description of the machine for every measured table
 
