@@ -28,7 +28,7 @@ def test_write_block_refuses_a_missing_or_repeated_block_and_writes_nothing(tmp_
     assert readme.read_text() == body
 
 
-@pytest.mark.parametrize("name", ["benchmark", "lab-latency", "analyze", "mutation"])
+@pytest.mark.parametrize("name", ["benchmark", "lab-latency", "analyze", "mutation", "kernel-mutation"])
 def test_the_readme_has_each_block_the_scripts_write(name):
     text = (ROOT / "README.md").read_text()
     assert text.count(f"<!-- {name} -->\n") == 1 and text.count(f"\n<!-- /{name} -->") == 1
