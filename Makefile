@@ -57,12 +57,14 @@ benchmark: $(STAMP)
 # Mutation testing, on demand (not in CI). SAMPLE=N checks a seeded uniform sample of N mutants
 # (all of them take hours on 2 cores); SAMPLE=0 checks every one. The first run only generates
 # the mutants and maps them to tests (its name pattern matches no mutant). Then the kernel's
-# hand mutations (tools/kernel_mutations.py), which mutmut cannot reach.
+# hand mutations (tools/kernel_mutations.py), which mutmut cannot reach. mutmut ends the first
+# run with "nothing matches" once the mutants and their tests are mapped: the leading '-' lets
+# make go on.
 SAMPLE ?= 800
 SEED ?= 1
 mutation: $(STAMP)
 	$(BIN)/python -m pip install --quiet "mutmut>=3.8,<4"
-	$(BIN)/mutmut run --max-children 2 "shaketable_lab.no_such_module*"
+	-$(BIN)/mutmut run --max-children 2 "shaketable_lab.no_such_module*"
 	$(BIN)/mutmut run --max-children 2 $$($(BIN)/python tools/mutation_report.py --sample $(SAMPLE) --seed $(SEED) --names)
 	$(BIN)/python tools/mutation_report.py --sample $(SAMPLE) --seed $(SEED) --readme
 	$(BIN)/python tools/kernel_mutations.py --readme
