@@ -1,0 +1,97 @@
+"""Contracts of the HOSIDF helpers that the other tests leave open (issue 14, surviving mutants).
+
+Pinned down here: the public defaults of :func:`static_hosidf` (``n_samples``) and of
+:func:`closed_loop_noise_floor` (``noise_m``, ``fs_hz`` …) against the explicit values, bit for
+bit; messages that name the parameter (``harmonics``, ``samples_per_period``, the options
+:func:`closed_loop_noise_analysis` sets itself); the sample rate carried by the closed-loop
+records; the refusal of a loop whose noise response outlasts a period; and ``k_min`` reaching
+:func:`calibration_rows`.
+"""
+
+import numpy as np
+import pytest
+
+from shaketable_lab.hosidf import (calibration_rows, closed_loop_noise_analysis,
+                                   closed_loop_noise_floor, flagged_fraction, noise_only_analysis,
+                                   static_hosidf, with_eta)
+
+
+# --- static_hosidf ---------------------------------------------------------------------------
+
+def test_static_hosidf_default_is_4096_samples():
+    """The default ``n_samples`` is 4096: the same numbers as passing it, bit for bit.
+
+    The samples of the period depend on ``n_samples`` (4097 gives other numbers, checked
+    below), so another default would change the result.
+    """
+    default = static_hosidf(np.sign, 1.0)
+    assert np.array_equal(default, static_hosidf(np.sign, 1.0, 9, 4096))
+    assert not np.array_equal(default, static_hosidf(np.sign, 1.0, 9, 4097))
+
+
+def test_static_hosidf_names_harmonics_in_its_message():
+    with pytest.raises(ValueError) as info:
+        static_hosidf(np.sign, 1.0, harmonics=0)
+    assert str(info.value) == "harmonics must be a whole number >= 1, got 0"
+
+
+# --- noise_only_analysis ---------------------------------------------------------------------
+
+def test_noise_only_analysis_needs_four_samples_per_period():
+    """Fewer than 4 samples per period is refused by name, before any other check."""
+    with pytest.raises(ValueError) as info:
+        noise_only_analysis(samples_per_period=3, n_trials=2)
+    assert str(info.value) == "samples_per_period must be a whole number >= 4, got 3"
+
+
+# --- closed_loop_noise_analysis --------------------------------------------------------------
+
+@pytest.mark.parametrize("option", [{"ff_gains": [1.0]}, {"store": ("y",)}, {"seed": 3}])
+def test_closed_loop_noise_analysis_refuses_each_option_it_sets(option):
+    """Each of ff_gains, store and seed alone is refused with the function's own message."""
+    with pytest.raises(ValueError) as info:
+        closed_loop_noise_analysis(seeds=[1], **option)
+    assert str(info.value) == "closed_loop_noise_analysis sets ff_gains, store and seed itself"
+
+
+def test_closed_loop_records_keep_the_sample_rate():
+    a = closed_loop_noise_analysis(seeds=range(2), periods=3, fs_hz=5000.0)
+    assert (a.f0_hz, a.fs_hz) == (1.0, 5000.0)
+    assert a.output_periods.shape == (2, 2, 11)
+
+
+# --- closed_loop_noise_floor -----------------------------------------------------------------
+
+def test_closed_loop_noise_floor_defaults_are_the_documented_values():
+    """``closed_loop_noise_floor()`` is K = 10, a = 1e-4 m, N = 9, f0 = 1 Hz, fs = 10 kHz."""
+    default = closed_loop_noise_floor()
+    explicit = closed_loop_noise_floor(10, noise_m=1e-4, n_periods=9, f0_hz=1.0, fs_hz=10_000.0,
+                                       gains=None, derivative_cutoff_hz=None)
+    assert default.noise_m == 1e-4
+    assert default.samples_per_period == 10_000
+    assert default.n_periods == 9
+    assert np.array_equal(default.k, np.arange(11))
+    for name in ("sensitivity", "period_variance_m2", "adjacent_covariance_m2"):
+        assert np.array_equal(getattr(default, name), getattr(explicit, name)), name
+
+
+def test_closed_loop_noise_floor_refuses_a_response_longer_than_a_period():
+    """At f0 = 1 kHz a period is 10 samples (1 ms); the 15 Hz loop rings for far longer."""
+    with pytest.raises(ValueError) as info:
+        closed_loop_noise_floor(2, f0_hz=1000.0)
+    assert str(info.value) == ("the loop's noise response lasts longer than one period; "
+                               "the prediction needs it to die out within a period")
+
+
+# --- calibration_rows ------------------------------------------------------------------------
+
+def test_calibration_rows_count_from_k_min():
+    """With ``k_min = 10`` the fractions are those of the bins k >= 10 only."""
+    records = noise_only_analysis(n_trials=40, seed=5)
+    etas = (0.8, 0.9)
+    rows = calibration_rows({"white": records}, etas, k_min=10)
+    expected = [round(flagged_fraction(with_eta(records, eta), 10), 4) for eta in etas]
+    assert [r["white"] for r in rows] == expected
+    # the choice of k_min matters for these records
+    assert expected != [round(flagged_fraction(with_eta(records, eta), 2), 4) for eta in etas]
+    assert [r["eta"] for r in rows] == [0.8, 0.9] and [r["1 − η"] for r in rows] == [0.2, 0.1]
