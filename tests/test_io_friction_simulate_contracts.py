@@ -1,0 +1,106 @@
+"""Contracts of ``io``, ``friction`` and ``simulate`` that the other tests leave open.
+
+* :func:`shaketable_lab.io.read_record` — the exact messages for a folder given as the CSV
+  file ("is a folder, not a CSV file") and for a header naming a column twice or leaving one
+  unnamed (the header quoted back as written, comma-separated).
+* :class:`shaketable_lab.friction.Viscous` — its defaults, F_c = 2 A and b = 5 A·s/m.
+* :meth:`shaketable_lab.friction.LuGre.level` and :meth:`~shaketable_lab.friction.LuGre.dynamic_force`
+  — computed in double precision whatever the input's float type: single-precision velocities
+  give exactly the result of the same values in double precision.
+* :func:`shaketable_lab.simulate.delayed_loop_poles` — the poles are those of the gains passed
+  (with no delay, the poles of :func:`~shaketable_lab.control_design.sampled_loop_poles`), and
+  anything but a :class:`~shaketable_lab.control_design.PDGains` is refused.
+"""
+
+import numpy as np
+import pytest
+
+from shaketable_lab.control_design import PAPER_GAINS, design_pd, sampled_loop_poles
+from shaketable_lab.friction import LuGre, Viscous
+from shaketable_lab.io import read_record
+from shaketable_lab.simulate import delayed_loop_poles
+
+
+# ---------------------------------------------------------------------------------------------
+# io.read_record
+
+
+def test_read_record_of_a_folder_says_it_is_not_a_csv_file(tmp_path):
+    """A folder is named as such, and what was expected is "a CSV file"."""
+    folder = tmp_path / "run.csv"
+    folder.mkdir()
+    with pytest.raises(ValueError) as info:
+        read_record(folder)
+    assert str(info.value) == f"{folder}: is a folder, not a CSV file"
+
+
+@pytest.mark.parametrize("header", ["t,x,x", "t,,x", "t,t"])
+def test_read_record_header_naming_a_column_twice_is_quoted_back(tmp_path, header):
+    """A repeated or empty column name: the message quotes the header, comma-separated."""
+    path = tmp_path / "bad.csv"
+    path.write_text(header + "\n" + "\n".join(",".join(["0"] * 3) for _ in range(4)) + "\n",
+                    encoding="utf-8")
+    with pytest.raises(ValueError) as info:
+        read_record(path)
+    assert str(info.value) == f"{path}: the header must name every column once, got {header}"
+
+
+# ---------------------------------------------------------------------------------------------
+# friction.Viscous
+
+
+def test_viscous_defaults_are_2_a_and_5_a_s_per_m():
+    """``Viscous()`` is ``Viscous(2.0, 5.0)``: F_c = F_s = 2 A, b = 5 A·s/m."""
+    f = Viscous()
+    assert (f.coulomb_a, f.static_a, f.viscous_a_s_per_m) == (2.0, 2.0, 5.0)
+    assert f.kernel_parameters() == Viscous(2.0, 5.0).kernel_parameters()
+    # F = F_c sgn(v) + b v at ±0.1 m/s
+    assert f.force([-0.1, 0.1]).tolist() == [-2.0 - 5.0 * 0.1, 2.0 + 5.0 * 0.1]
+
+
+# ---------------------------------------------------------------------------------------------
+# friction.LuGre: double precision
+
+
+V32 = np.array([-0.05, -1e-3, 3e-4, 0.0123, 0.2], dtype=np.float32)
+Z = np.array([-1e-5, 2e-6, 3e-6, 7e-6, 1e-5])
+
+
+def test_lugre_level_is_computed_in_double_precision():
+    """float32 velocities: a float64 result, bit for bit that of the same values as float64."""
+    f = LuGre()
+    out = f.level(V32)
+    assert out.dtype == np.float64
+    assert out.tobytes() == f.level(V32.astype(np.float64)).tobytes()
+
+
+def test_lugre_dynamic_force_is_computed_in_double_precision():
+    """float32 velocities give exactly the float64 result (σ0|v| and σ2 v not rounded to float32)."""
+    f = LuGre(viscous_a_s_per_m=0.7)
+    out = f.dynamic_force(V32, Z)
+    assert out.dtype == np.float64
+    assert out.tobytes() == f.dynamic_force(V32.astype(np.float64), Z).tobytes()
+
+
+# ---------------------------------------------------------------------------------------------
+# simulate.delayed_loop_poles
+
+
+def test_delayed_loop_poles_use_the_gains_passed():
+    """No delay: the poles of ``sampled_loop_poles`` for those gains, not the paper's."""
+    gains = design_pd(zeta=0.3, f_n_hz=40.0)
+    poles = np.sort_complex(delayed_loop_poles(gains, fs_hz=2_000.0, delay_samples=0))
+    expected = np.sort_complex(sampled_loop_poles(gains, fs_hz=2_000.0))
+    np.testing.assert_allclose(poles, expected, rtol=0, atol=1e-12)
+    paper = np.sort_complex(delayed_loop_poles(PAPER_GAINS, fs_hz=2_000.0, delay_samples=0))
+    assert np.max(np.abs(poles - paper)) > 1e-3
+    # and None means the paper's gains
+    np.testing.assert_array_equal(delayed_loop_poles(None, fs_hz=2_000.0, delay_samples=3),
+                                  delayed_loop_poles(PAPER_GAINS, fs_hz=2_000.0, delay_samples=3))
+
+
+def test_delayed_loop_poles_refuse_other_gains_types():
+    """A non-PDGains ``gains`` is a TypeError naming the type given."""
+    with pytest.raises(TypeError) as info:
+        delayed_loop_poles("paper")
+    assert str(info.value) == "gains must be a PDGains (see design_pd), got str"
