@@ -5,15 +5,56 @@ Pinned down here: the public defaults of :func:`static_hosidf` (``n_samples``) a
 bit; messages that name the parameter (``harmonics``, ``samples_per_period``, the options
 :func:`closed_loop_noise_analysis` sets itself); the sample rate carried by the closed-loop
 records; the refusal of a loop whose noise response outlasts a period; and ``k_min`` reaching
-:func:`calibration_rows`.
+:func:`calibration_rows`; the exact refusals of :func:`check_fundamental` (a batch, no
+fundamental, a stage that hardly moves) and the name ``y`` that :func:`analyze_harmonics` gives.
 """
 
 import numpy as np
 import pytest
 
-from shaketable_lab.hosidf import (calibration_rows, closed_loop_noise_analysis,
-                                   closed_loop_noise_floor, flagged_fraction, noise_only_analysis,
-                                   static_hosidf, with_eta)
+from shaketable_lab.hosidf import (analyze_harmonics, calibration_rows, check_fundamental,
+                                   closed_loop_noise_analysis, closed_loop_noise_floor,
+                                   flagged_fraction, noise_only_analysis, static_hosidf, with_eta)
+
+FS = 1000.0
+T = np.arange(5000) / FS
+R = 0.1 * np.sin(2 * np.pi * T)
+
+
+# --- check_fundamental and analyze_harmonics' refusal ----------------------------------------
+
+def test_check_fundamental_refuses_a_batch_by_name():
+    batch = analyze_harmonics(R, np.stack([R, 2 * R]), fs_hz=FS, f0_hz=1.0)
+    with pytest.raises(ValueError) as info:
+        check_fundamental(batch)
+    assert str(info.value) == "analysis must be a single record, not a batch"
+
+
+def test_an_output_without_fundamental_is_called_y_with_its_threshold():
+    """The message of ``analyze_harmonics`` names the output ``y`` and gives the detection
+    threshold sqrt(F^eta * var(Y_1)) of Eq. 8, recomputed here from the analysis."""
+    noise = 1e-3 * np.random.default_rng(5).uniform(-1, 1, T.size)
+    with pytest.raises(ValueError) as info:
+        analyze_harmonics(R, noise, fs_hz=FS, f0_hz=1.0)
+    a = analyze_harmonics(R, noise, fs_hz=FS, f0_hz=1.0, require_fundamental=False)
+    floor = np.sqrt(a.variance[1] * a.threshold)
+    assert a.threshold > 2.0  # so that sqrt(var * F) and sqrt(var / F) differ visibly
+    assert str(info.value) == (
+        f"y has no fundamental at f0 = 1 Hz (|Y_1| = {a.amplitude[1]:.3g}, detection threshold "
+        f"{floor:.3g}, largest bin {a.amplitude.max():.3g}): the stage does not move (is the "
+        "friction beyond what the drive can give, or the output column constant?); no HOSIDF or "
+        "cost can be computed")
+
+
+def test_check_fundamental_gives_the_percentage_a_stage_follows():
+    """y = 1 % of the reference: |Y_1| = 0.001 against |U_1| = 0.1, refused below 50 %."""
+    a = analyze_harmonics(R, 0.01 * R, fs_hz=FS, f0_hz=1.0)
+    check_fundamental(a, reference_ratio=0.005)  # 1 % >= 0.5 %: accepted
+    with pytest.raises(ValueError) as info:
+        check_fundamental(a, name="the table", reference_ratio=0.5)
+    assert str(info.value) == (
+        "the table hardly moves: |Y_1| = 0.001 is 1 % of the reference's |U_1| = 0.1 "
+        "(below 50 %); friction exceeds the drive, and no HOSIDF or cost would mean anything")
 
 
 # --- static_hosidf ---------------------------------------------------------------------------

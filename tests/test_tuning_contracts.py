@@ -4,7 +4,8 @@ Pinned down here: the order of :meth:`SeedStudy.set_counts` (most frequent first
 :func:`significance_across_seeds` refusing each option it sets with its own message and
 recording the gain as a float; :func:`predicted_band_half_width` using the gains it is given
 (recomputed from the formula in the test); and :func:`feedforward_residual` on a run whose
-feedforward takes its sign from the measured position.
+feedforward takes its sign from the measured position; :func:`choose_optimum` refusing a
+complex grid or complex costs (given as lists) with a TypeError, as the package's rule wants.
 """
 
 import numpy as np
@@ -15,6 +16,7 @@ from shaketable_lab.control_design import PAPER_GAINS, design_pd
 from shaketable_lab.hosidf import analyze_simulation
 from shaketable_lab.tuning import (SeedStudy, feedforward_residual, predicted_band_half_width,
                                    significance_across_seeds)
+from shaketable_lab.tuning.search import choose_optimum
 
 
 # --- SeedStudy -------------------------------------------------------------------------------
@@ -89,3 +91,16 @@ def test_feedforward_residual_with_the_measured_sign():
     odd = [3, 5, 7]
     np.testing.assert_allclose(res.predicted_m[odd], res.measured_m[odd], rtol=0.01)
     assert res.mismatch_a.shape == run.t.shape and res.mismatch_a[0] == 0.0
+
+
+# --- choose_optimum --------------------------------------------------------------------------
+
+def test_choose_optimum_refuses_complex_values():
+    """FF and J are real: a complex grid, or complex costs without a zero-cost band, are a
+    TypeError, not ordered as complex numbers (the rule of ``shaketable_lab._validate``)."""
+    grid = [0.0, 1.0, 2.0, 3.0]
+    assert choose_optimum(grid, [0.5, 0.1, 0.2, 0.4]) == (1.0, None)
+    with pytest.raises(TypeError):
+        choose_optimum([0.0, 1.0 + 0.5j, 2.0, 3.0], [0.5, 0.1, 0.2, 0.4])
+    with pytest.raises(TypeError):
+        choose_optimum(grid, [0.5 + 0j, 0.1 + 0j, 0.2 + 0j, 0.4 + 0j])
