@@ -1,5 +1,9 @@
 """Contracts of ``io``, ``friction`` and ``simulate`` that the other tests leave open.
 
+* :func:`shaketable_lab.io.check_input_file` — what a path should be is "a file" unless told.
+* :func:`shaketable_lab.io.write_record` — without ``/proc/self/status`` (not Linux) the umask
+  is read by setting and restoring it: a new file still gets ``0666`` less the umask, and the
+  umask is left as it was.
 * :func:`shaketable_lab.io.read_record` — the exact messages for a folder given as the CSV
   file ("is a folder, not a CSV file") and for a header naming a column twice or leaving one
   unnamed (the header quoted back as written, comma-separated).
@@ -12,13 +16,78 @@
   anything but a :class:`~shaketable_lab.control_design.PDGains` is refused.
 """
 
+import builtins
+import os
+import stat
+from contextlib import contextmanager
+
 import numpy as np
 import pytest
 
+import shaketable_lab.io as sio
+
 from shaketable_lab.control_design import PAPER_GAINS, design_pd, sampled_loop_poles
 from shaketable_lab.friction import LuGre, Viscous
-from shaketable_lab.io import read_record
+from shaketable_lab.io import check_input_file, read_record, write_record
 from shaketable_lab.simulate import delayed_loop_poles
+
+
+# ---------------------------------------------------------------------------------------------
+# io.check_input_file
+
+
+def test_check_input_file_default_kind_is_a_file(tmp_path):
+    """Unless ``kind`` is given, a folder is "not a file"."""
+    with pytest.raises(ValueError) as info:
+        check_input_file(tmp_path)
+    assert str(info.value) == f"{tmp_path}: is a folder, not a file"
+
+
+# ---------------------------------------------------------------------------------------------
+# io.write_record without /proc
+
+
+@contextmanager
+def _umask(mask):
+    old = os.umask(mask)
+    try:
+        yield
+    finally:
+        os.umask(old)
+
+
+def _proc_umask():
+    """The umask from /proc/self/status (None where there is none), read without setting it."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except OSError:
+        pass
+    return None
+
+
+@pytest.mark.parametrize("mask, mode", [(0o027, 0o640), (0o077, 0o600)])
+def test_write_record_without_proc_still_gives_0666_less_the_umask(tmp_path, monkeypatch,
+                                                                   mask, mode):
+    """/proc/self/status unreadable: the mode is still 0666 & ~umask, the umask kept."""
+    def no_proc(file, *args, **kwargs):
+        if os.fspath(file) == "/proc/self/status":
+            raise FileNotFoundError(2, "No such file or directory", file)
+        return builtins.open(file, *args, **kwargs)
+
+    path = tmp_path / "new.csv"
+    with _umask(mask):
+        monkeypatch.setattr(sio, "open", no_proc, raising=False)
+        write_record(path, {"t": np.arange(3.0)})
+        monkeypatch.undo()
+        after = _proc_umask()
+        if after is None:  # no /proc here either: read it the only other way
+            after = os.umask(mask)
+            os.umask(after)
+    assert stat.S_IMODE(os.stat(path).st_mode) == mode
+    assert after == mask
 
 
 # ---------------------------------------------------------------------------------------------
