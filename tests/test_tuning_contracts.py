@@ -5,7 +5,8 @@ Pinned down here: the order of :meth:`SeedStudy.set_counts` (most frequent first
 recording the gain as a float; :func:`predicted_band_half_width` using the gains it is given
 (recomputed from the formula in the test); and :func:`feedforward_residual` on a run whose
 feedforward takes its sign from the measured position; :func:`choose_optimum` refusing a
-complex grid or complex costs (given as lists) with a TypeError, as the package's rule wants.
+complex grid or complex costs (given as lists) with a TypeError, as the package's rule wants;
+:func:`tune_feedforward`'s exact messages for ``ff_min`` and ``ff_max``.
 """
 
 import numpy as np
@@ -14,8 +15,9 @@ import pytest
 from shaketable_lab import simulate
 from shaketable_lab.control_design import PAPER_GAINS, design_pd
 from shaketable_lab.hosidf import analyze_simulation
+from shaketable_lab.simulate import MAX_CURRENT_A
 from shaketable_lab.tuning import (SeedStudy, feedforward_residual, predicted_band_half_width,
-                                   significance_across_seeds)
+                                   significance_across_seeds, tune_feedforward)
 from shaketable_lab.tuning.search import choose_optimum
 
 
@@ -104,3 +106,18 @@ def test_choose_optimum_refuses_complex_values():
         choose_optimum([0.0, 1.0 + 0.5j, 2.0, 3.0], [0.5, 0.1, 0.2, 0.4])
     with pytest.raises(TypeError):
         choose_optimum(grid, [0.5 + 0j, 0.1 + 0j, 0.2 + 0j, 0.4 + 0j])
+
+
+# --- tune_feedforward's option checks --------------------------------------------------------
+
+@pytest.mark.parametrize("options, message", [
+    ({"ff_min": -1.0}, "ff_min must be >= 0, got -1"),
+    ({"ff_max": 2 * MAX_CURRENT_A},
+     "ff_max must be at most 1e+09 A (the model's current range), got 2000000000 A"),
+])
+def test_tune_feedforward_names_the_bad_bound(options, message):
+    """Refused before any run, with the parameter's name and (for ff_max) why it is limited."""
+    assert MAX_CURRENT_A == 1e9
+    with pytest.raises(ValueError) as info:
+        tune_feedforward(**options)
+    assert str(info.value) == message
