@@ -9,11 +9,13 @@ Pinned down here, in-process (so that mutation testing sees every line):
 * ``reproduce``: its JSON key set, every table row, and a staging folder that is gone already
   not turning a finished run into a failure;
 * options that must reach the library: ``--time-unit`` and ``--fs`` of the readers, ``--eta`` of
-  ``tune`` (recomputed by the library with and without it);
+  ``tune``, ``--ff-sign`` and ``--encoder-counts 1`` of ``simulate`` (recomputed by the library);
 * one-line messages word for word: ``--eta`` out of (0, 1), an empty ``--out``, ``experiment``'s
-  ``--f0``; the ``--out`` write probe being a hidden ``.tmp-*.probe`` file, as every temporary
+  ``--f0``, ``--encoder-counts`` below 1; the ``--out`` write probe being a hidden ``.tmp-*.probe`` file, as every temporary
   file of the package is;
-* the real-table line for a table that states no limits.
+* the real-table line for a table that states no limits;
+* ``main``'s warnings: one line each after the results, repeats dropped, numpy's numerical ones
+  prefixed ``numerical problem:``.
 
 The records are the exact ones of ``test_cli_outputs``: a cosine sampled 6 times per period has
 no second harmonic, and adding ``c·cos(2ωt)`` gives a second harmonic of exactly ``c``.
@@ -314,3 +316,58 @@ def test_real_table_lines_for_a_table_that_states_no_limits():
     assert _real_table_lines({"table": "bare"}) == [
         "table bare: reference checked against no limits"]
     assert _real_table_lines({"table": None, "limits": {}}) == []  # the ideal table: no line
+
+
+# --- simulate: model options reaching the loop --------------------------------------------------
+
+def test_simulate_encoder_counts_of_one_is_a_whole_revolution():
+    """``--encoder-counts 1`` (the documented minimum) rounds the position to one pitch P_b."""
+    from shaketable_lab import simulate
+
+    argv = ("simulate", "--periods", "2", "--fs", "1000", "--encoder-counts", "1")
+    d = run_json(*argv)
+    assert d["encoder_resolution_m"] == 0.0127  # P_b / 1
+    api = simulate(periods=2, fs_hz=1000.0, encoder_resolution_m=0.0127).metrics()
+    assert d["rms_error"] == pytest.approx(api.rms_error_m, rel=1e-12)
+    status, out, err = run(*argv)
+    assert (status, err) == (0, "")
+    assert out.splitlines()[-1] == f"encoder: position rounded to {1e6 * 0.0127:.4g} µm"
+    assert out.splitlines()[-1] == "encoder: position rounded to 1.27e+04 µm"
+
+
+@pytest.mark.parametrize("counts", ["0", "-3"])
+def test_simulate_encoder_counts_below_one_names_the_option(counts):
+    assert refused("simulate", "--encoder-counts", counts) == (
+        f"shaketable-lab: error: --encoder-counts must be a whole number >= 1, got {counts}\n")
+
+
+def test_simulate_ff_sign_measured_reaches_the_loop():
+    from shaketable_lab import simulate
+
+    argv = ("simulate", "--periods", "3", "--ff", "2")
+    reference = run_json(*argv)
+    measured = run_json(*argv, "--ff-sign", "measured")
+    assert (reference["ff_sign"], measured["ff_sign"]) == ("reference", "measured")
+    api = simulate(periods=3, ff_gain=2.0, ff_sign="measured").metrics()
+    assert measured["rms_error"] == pytest.approx(api.rms_error_m, rel=1e-12)
+    # the sign from the measured position switches a sample late at each reversal
+    assert measured["rms_error"] != pytest.approx(reference["rms_error"], rel=1e-6)
+
+
+# --- main: warnings after the results -----------------------------------------------------------
+
+def test_main_prints_each_warning_once_numerical_ones_named_so(monkeypatch):
+    """Warnings raised while a command runs: one line each, after the results, repeats dropped."""
+    import warnings
+
+    def command(a, out, err):
+        out.write("result\n")
+        np.log(np.zeros(1))  # numpy's RuntimeWarning
+        np.log(np.zeros(1))  # the same text again, from another line: printed once
+        warnings.warn("a library\n   warning over   two lines", UserWarning)
+
+    monkeypatch.setattr(cli, "_run", command)
+    status, out, err = run("simulate")
+    assert (status, out) == (0, "result\n")
+    assert err == ("shaketable-lab: warning: numerical problem: divide by zero encountered in log\n"
+                   "shaketable-lab: warning: a library warning over two lines\n")
