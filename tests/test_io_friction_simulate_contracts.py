@@ -1,7 +1,11 @@
 """Contracts of ``io``, ``friction`` and ``simulate`` that the other tests leave open.
 
 * :func:`shaketable_lab.io.check_input_file` — what a path should be is "a file" unless told.
-* :func:`shaketable_lab.io.write_record` — without ``/proc/self/status`` (not Linux) the umask
+* :func:`shaketable_lab.io.check_output_path` — the type named in its type error, the message
+  for a name longer than the file system allows, and its write probe being a hidden
+  ``.tmp-*.probe`` file beside the target.
+* :func:`shaketable_lab.io.write_record` — for root, an existing file's owner *and* group kept
+  (a root-owned file of group 1 included); without ``/proc/self/status`` (not Linux) the umask
   is read by setting and restoring it: a new file still gets ``0666`` less the umask, and the
   umask is left as it was.
 * :func:`shaketable_lab.io.read_record` — the exact messages for a folder given as the CSV
@@ -18,6 +22,7 @@
 
 import builtins
 import os
+import re
 import stat
 from contextlib import contextmanager
 
@@ -28,7 +33,8 @@ import shaketable_lab.io as sio
 
 from shaketable_lab.control_design import PAPER_GAINS, design_pd, sampled_loop_poles
 from shaketable_lab.friction import LuGre, Viscous
-from shaketable_lab.io import check_input_file, read_record, write_record
+from shaketable_lab._validate import ParameterTypeError
+from shaketable_lab.io import check_input_file, check_output_path, read_record, write_record
 from shaketable_lab.simulate import delayed_loop_poles
 
 
@@ -41,6 +47,67 @@ def test_check_input_file_default_kind_is_a_file(tmp_path):
     with pytest.raises(ValueError) as info:
         check_input_file(tmp_path)
     assert str(info.value) == f"{tmp_path}: is a folder, not a file"
+
+
+# ---------------------------------------------------------------------------------------------
+# io.check_output_path
+
+
+@pytest.mark.parametrize("path, kind", [(3, "int"), (None, "NoneType"), (b"x.csv", "bytes")])
+def test_check_output_path_type_error_names_the_type_given(path, kind):
+    with pytest.raises(ParameterTypeError) as info:
+        check_output_path(path, name="--csv")
+    assert str(info.value) == f"--csv must be a file name (str or path), got {kind}"
+    assert info.value.parameters == ("--csv",)
+
+
+def test_check_output_path_too_long_a_name_is_measured(tmp_path):
+    """A name past NAME_MAX: the message gives its length in bytes and the file system's limit."""
+    name_max = os.pathconf(tmp_path, "PC_NAME_MAX")
+    text = str(tmp_path / ("é" * name_max + ".csv"))  # 2 bytes per é
+    with pytest.raises(ValueError) as info:
+        check_output_path(text)
+    size = 2 * name_max + 4
+    assert str(info.value) == (f"{text[:60]}…: the file name is {size} bytes long; "
+                               f"this file system allows {name_max}")
+
+
+def test_check_output_path_probe_is_a_hidden_tmp_file(tmp_path, monkeypatch):
+    """The write probe (left behind only by a run killed mid-check) is a hidden ``.tmp-*.probe``."""
+    seen = []
+    real_unlink = os.unlink
+
+    def spy(path, *args, **kw):
+        seen.append((os.path.dirname(path), sorted(os.listdir(os.path.dirname(path)))))
+        return real_unlink(path, *args, **kw)
+
+    monkeypatch.setattr(os, "unlink", spy)
+    assert check_output_path(tmp_path / "run.csv") == tmp_path / "run.csv"
+    monkeypatch.setattr(os, "unlink", real_unlink)
+    assert len(seen) == 1
+    folder, names = seen[0]
+    assert folder == str(tmp_path)
+    assert len(names) == 1 and re.fullmatch(r"\.tmp-[^/]+\.probe", names[0]), names
+    assert os.listdir(tmp_path) == []
+
+
+# ---------------------------------------------------------------------------------------------
+# io.write_record: owner, group and mode
+
+
+@pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() != 0,
+                    reason="only root can give a file to another owner")
+@pytest.mark.parametrize("uid, gid", [(0, 1), (0, 5678), (1234, 0), (1234, 1)])
+def test_root_keeps_the_owner_and_group_of_an_existing_file(tmp_path, uid, gid):
+    """Replacing a file as root keeps its owner and group, whichever of them is not root's."""
+    path = tmp_path / "theirs.csv"
+    path.write_text("x\n")
+    os.chown(path, uid, gid)
+    path.chmod(0o640)
+    write_record(path, {"t": np.arange(3.0)})
+    st = os.stat(path)
+    assert (st.st_uid, st.st_gid) == (uid, gid)
+    assert stat.S_IMODE(st.st_mode) == 0o640
 
 
 # ---------------------------------------------------------------------------------------------
