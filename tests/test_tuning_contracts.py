@@ -6,19 +6,24 @@ recording the gain as a float; :func:`predicted_band_half_width` using the gains
 (recomputed from the formula in the test); and :func:`feedforward_residual` on a run whose
 feedforward takes its sign from the measured position; :func:`choose_optimum` refusing a
 complex grid or complex costs (given as lists) with a TypeError, as the package's rule wants;
-:func:`tune_feedforward`'s exact messages for ``ff_min`` and ``ff_max``.
+:func:`tune_feedforward`'s exact messages (``ff_min``, ``ff_max``, ``refine_points``, the options it
+sets itself, ``periods`` too short for ``skip_periods``, the memory estimate of the coarse
+batch, a stage that never moves), its default ``refine_levels`` (seen in the planned run count
+given to ``progress``), ``floor_ratio`` reaching the costs, and ``periods`` playing no part with
+a sampled reference.
 """
 
 import numpy as np
 import pytest
 
-from shaketable_lab import simulate
+from shaketable_lab import SampledReference, simulate
 from shaketable_lab.control_design import PAPER_GAINS, design_pd
+from shaketable_lab.friction import Coulomb
 from shaketable_lab.hosidf import analyze_simulation
 from shaketable_lab.simulate import MAX_CURRENT_A
 from shaketable_lab.tuning import (SeedStudy, feedforward_residual, predicted_band_half_width,
                                    significance_across_seeds, tune_feedforward)
-from shaketable_lab.tuning.search import choose_optimum
+from shaketable_lab.tuning.search import batch_costs, choose_optimum
 
 
 # --- SeedStudy -------------------------------------------------------------------------------
@@ -114,6 +119,12 @@ def test_choose_optimum_refuses_complex_values():
     ({"ff_min": -1.0}, "ff_min must be >= 0, got -1"),
     ({"ff_max": 2 * MAX_CURRENT_A},
      "ff_max must be at most 1e+09 A (the model's current range), got 2000000000 A"),
+    ({"refine_points": 2}, "refine_points must be a whole number >= 3, got 2"),
+    ({"ff_gains": [1.0]}, "tune_feedforward chooses ff_gains and store itself"),
+    ({"store": ("y",)}, "tune_feedforward chooses ff_gains and store itself"),
+    # the simulator's default of 10 periods, against 9 skipped + 2 analysed
+    ({"skip_periods": 9}, "periods = 10 is too short to tune: the analysis drops 9 transient "
+                          "period(s) and needs 2 more; use periods >= 11"),
 ])
 def test_tune_feedforward_names_the_bad_bound(options, message):
     """Refused before any run, with the parameter's name and (for ff_max) why it is limited."""
@@ -121,3 +132,72 @@ def test_tune_feedforward_names_the_bad_bound(options, message):
     with pytest.raises(ValueError) as info:
         tune_feedforward(**options)
     assert str(info.value) == message
+
+
+def test_tune_feedforward_refuses_a_coarse_batch_beyond_the_memory_budget(monkeypatch):
+    """31 + 1 rows of 10 periods of fs/f0 = 5000 samples: 8 B · 50000 · (9 + 32) · 2 = 31.3 MiB."""
+    monkeypatch.setenv("SHAKETABLE_LAB_MAX_MEMORY", "1M")
+    with pytest.raises(ValueError) as info:
+        tune_feedforward(f0_hz=2.0)
+    assert 8 * 50_000 * (9 + 32) * 2 / 2**20 == pytest.approx(31.28, abs=0.01)
+    assert str(info.value) == (
+        "tuning on coarse_points = 31 + 1 runs at once, each 10 periods of 5000 samples would "
+        "need about 31.3 MiB of memory, beyond the budget of 1 MiB (SHAKETABLE_LAB_MAX_MEMORY)")
+
+
+def test_tune_feedforward_says_why_a_stuck_stage_has_no_optimum():
+    with pytest.raises(ValueError) as info:
+        tune_feedforward(friction=Coulomb(1e6), periods=3, coarse_points=3, refine_levels=0)
+    assert str(info.value) == (
+        "the stage does not move at any FF in [0, 30] A: the output has no fundamental above the "
+        "noise floor (friction exceeds the drive), so no FF* can be chosen; lower the friction or "
+        "raise ff_max")
+
+
+class _Stop(Exception):
+    pass
+
+
+def _planned_runs(**options):
+    """The ``runs_planned`` that the first ``progress`` call reports (the search stops there)."""
+    calls = []
+
+    def progress(done, planned):
+        calls.append((done, planned))
+        raise _Stop
+
+    with pytest.raises(_Stop):
+        tune_feedforward(progress=progress, **options)
+    return calls[0]
+
+
+def test_tune_feedforward_refines_twice_by_default():
+    """Planned: 3 coarse + refine_levels · 21 + 1 (FF*) = 46 runs with the default two levels."""
+    default = _planned_runs(coarse_points=3, periods=3)
+    assert default == (3, 3 + 2 * 21 + 1)
+    assert default == _planned_runs(coarse_points=3, periods=3, refine_levels=2, refine_points=21)
+
+
+def test_tune_feedforward_passes_floor_ratio_to_the_costs():
+    """With floor_ratio = 1e-3 the harmonics below 0.1 % of |Y_1| do not count: J(3 A) = 0."""
+    res = tune_feedforward(floor_ratio=1e-3, coarse_points=3, refine_levels=0, periods=3,
+                           ff_max=6.0)
+    cost, significant, _ = batch_costs([0.0, 3.0, 6.0], floor_ratio=1e-3, periods=3)
+    assert res.ff_grid.tolist() == [0.0, 3.0, 6.0]
+    np.testing.assert_array_equal(res.cost, cost)
+    assert res.significant == significant and res.cost[1] == 0.0
+    assert res.band == (3.0, 3.0) and res.ff_opt == 3.0
+    # the default floor (1e-9) counts them: the floor ratio is what makes J(3 A) zero here
+    assert batch_costs([3.0], periods=3)[0][0] > 0.0
+
+
+def test_periods_play_no_part_with_a_sampled_reference():
+    """A sampled reference sets the run's length itself; ``periods`` (here 1) is not checked."""
+    fs = 10_000.0
+    t = np.arange(40_000) / fs
+    ref = SampledReference(0.1 * np.sin(2 * np.pi * t), fs, f0_hz=1.0)
+    options = dict(reference=ref, coarse_points=5, ff_max=4.0, refine_levels=0)
+    without = tune_feedforward(**options)
+    with_periods = tune_feedforward(periods=1, **options)
+    assert with_periods.ff_opt == without.ff_opt == 2.0
+    np.testing.assert_array_equal(with_periods.cost, without.cost)
