@@ -371,3 +371,33 @@ def test_main_prints_each_warning_once_numerical_ones_named_so(monkeypatch):
     assert (status, out) == (0, "result\n")
     assert err == ("shaketable-lab: warning: numerical problem: divide by zero encountered in log\n"
                    "shaketable-lab: warning: a library warning over two lines\n")
+
+
+# --- the parser ---------------------------------------------------------------------------------
+
+def test_a_command_is_required():
+    assert refused() == "shaketable-lab: error: the following arguments are required: command\n"
+
+
+def test_analyze_default_output_is_the_column_named_y_exactly(here):
+    """``--output`` defaults to ``y``: a file holding both ``y`` and ``Y`` is read at ``y``."""
+    t = (np.arange(6 * PERIODS) / 6.0).tolist()
+    r = np.tile(COSINE_6, PERIODS).tolist()
+    y = np.tile(COSINE_6 + 0.5 * SECOND_6, PERIODS).tolist()  # J = 0.25
+    (here / "both.csv").write_text("t,r,y,Y\n" + "".join(
+        f"{a!r},{b!r},{c!r},{b!r}\n" for a, b, c in zip(t, r, y)))  # Y: the pure cosine, J = 0
+    d = run_json("analyze", "both.csv", "--f0", "1", "--harmonics", "2")
+    assert (d["input"], d["output"]) == ("r", "y")
+    assert d["cost"] == pytest.approx(0.25, rel=1e-12)
+    assert run_json("analyze", "both.csv", "--f0", "1", "--harmonics", "2",
+                    "--output", "Y")["cost"] == 0.0
+
+
+def test_tune_harmonics_is_read_as_a_number():
+    from shaketable_lab.tuning import tune_feedforward
+
+    got = run_json(*TUNE, "--harmonics", "3")
+    api = tune_feedforward(ff_max=6.0, periods=3, harmonics=3)
+    assert got["harmonics"] == 3
+    np.testing.assert_allclose(got["cost"], api.cost, rtol=1e-12)
+    assert not np.allclose(api.cost, tune_feedforward(ff_max=6.0, periods=3).cost, rtol=1e-3)
