@@ -1,6 +1,8 @@
 """Contracts of ``io``, ``friction`` and ``simulate`` that the other tests leave open.
 
 * :func:`shaketable_lab.io.check_input_file` — what a path should be is "a file" unless told.
+* :func:`shaketable_lab.io.describe_path` — the exact words for a link to nothing and for a
+  socket.
 * :func:`shaketable_lab.io.check_output_path` — the type named in its type error, the message
   for a name longer than the file system allows, and its write probe being a hidden
   ``.tmp-*.probe`` file beside the target.
@@ -15,6 +17,8 @@
 * :meth:`shaketable_lab.friction.LuGre.level` and :meth:`~shaketable_lab.friction.LuGre.dynamic_force`
   — computed in double precision whatever the input's float type: single-precision velocities
   give exactly the result of the same values in double precision.
+* :func:`shaketable_lab.simulate.tracking_metrics` — a non-positive amplitude is refused under
+  the name ``amplitude_m``.
 * :func:`shaketable_lab.simulate.delayed_loop_poles` — the poles are those of the gains passed
   (with no delay, the poles of :func:`~shaketable_lab.control_design.sampled_loop_poles`), and
   anything but a :class:`~shaketable_lab.control_design.PDGains` is refused.
@@ -23,6 +27,7 @@
 import builtins
 import os
 import re
+import socket
 import stat
 from contextlib import contextmanager
 
@@ -33,9 +38,10 @@ import shaketable_lab.io as sio
 
 from shaketable_lab.control_design import PAPER_GAINS, design_pd, sampled_loop_poles
 from shaketable_lab.friction import LuGre, Viscous
-from shaketable_lab._validate import ParameterTypeError
-from shaketable_lab.io import check_input_file, check_output_path, read_record, write_record
-from shaketable_lab.simulate import delayed_loop_poles
+from shaketable_lab._validate import ParameterError, ParameterTypeError
+from shaketable_lab.io import (check_input_file, check_output_path, describe_path, read_record,
+                               write_record)
+from shaketable_lab.simulate import delayed_loop_poles, tracking_metrics
 
 
 # ---------------------------------------------------------------------------------------------
@@ -47,6 +53,26 @@ def test_check_input_file_default_kind_is_a_file(tmp_path):
     with pytest.raises(ValueError) as info:
         check_input_file(tmp_path)
     assert str(info.value) == f"{tmp_path}: is a folder, not a file"
+
+
+# ---------------------------------------------------------------------------------------------
+# io.describe_path
+
+
+def test_describe_path_of_a_link_to_nothing(tmp_path):
+    link = tmp_path / "dangling.csv"
+    link.symlink_to(tmp_path / "missing.csv")
+    assert describe_path(link) == "a symbolic link to a missing file"
+    assert describe_path(tmp_path / "missing.csv") is None  # a path that does not exist
+
+
+@pytest.mark.skipif(not hasattr(socket, "AF_UNIX"), reason="no Unix sockets here")
+def test_describe_path_of_a_socket(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # a short relative name: AF_UNIX paths are limited to ~100 bytes
+    with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as sock:
+        sock.bind("s.sock")
+        assert describe_path("s.sock") == "a socket"
+        assert describe_path(tmp_path / "s.sock") == "a socket"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -216,6 +242,19 @@ def test_lugre_dynamic_force_is_computed_in_double_precision():
     out = f.dynamic_force(V32, Z)
     assert out.dtype == np.float64
     assert out.tobytes() == f.dynamic_force(V32.astype(np.float64), Z).tobytes()
+
+
+# ---------------------------------------------------------------------------------------------
+# simulate.tracking_metrics
+
+
+@pytest.mark.parametrize("amplitude, shown", [(0.0, "0"), (-1e-3, "-0.001")])
+def test_tracking_metrics_amplitude_error_names_it(amplitude, shown):
+    r = np.array([0.0, 1e-3, 0.0])
+    with pytest.raises(ParameterError) as info:
+        tracking_metrics(r, r, np.zeros(3), amplitude_m=amplitude)
+    assert str(info.value) == f"amplitude_m must be > 0, got {shown}"
+    assert info.value.parameters == ("amplitude_m",)
 
 
 # ---------------------------------------------------------------------------------------------
