@@ -6,13 +6,15 @@ bit; messages that name the parameter (``harmonics``, ``samples_per_period``, th
 :func:`closed_loop_noise_analysis` sets itself); the sample rate carried by the closed-loop
 records; the refusal of a loop whose noise response outlasts a period; and ``k_min`` reaching
 :func:`calibration_rows`; the exact refusals of :func:`check_fundamental` (a batch, no
-fundamental, a stage that hardly moves) and the name ``y`` that :func:`analyze_harmonics` gives.
+fundamental, a stage that hardly moves) and the name ``y`` that :func:`analyze_harmonics` gives;
+:func:`analyze_harmonics`' messages for ``t0_s`` and the Nyquist limit at f0 != 1 Hz, and the
+percentage in its :class:`NotASinusoidWarning`.
 """
 
 import numpy as np
 import pytest
 
-from shaketable_lab.hosidf import (analyze_harmonics, calibration_rows, check_fundamental,
+from shaketable_lab.hosidf import (NotASinusoidWarning, analyze_harmonics, calibration_rows, check_fundamental,
                                    closed_loop_noise_analysis, closed_loop_noise_floor,
                                    flagged_fraction, noise_only_analysis, static_hosidf, with_eta)
 
@@ -55,6 +57,34 @@ def test_check_fundamental_gives_the_percentage_a_stage_follows():
     assert str(info.value) == (
         "the table hardly moves: |Y_1| = 0.001 is 1 % of the reference's |U_1| = 0.1 "
         "(below 50 %); friction exceeds the drive, and no HOSIDF or cost would mean anything")
+
+
+# --- analyze_harmonics' checks ---------------------------------------------------------------
+
+def test_analyze_harmonics_names_t0_s():
+    with pytest.raises(ValueError) as info:
+        analyze_harmonics(R, R, fs_hz=FS, f0_hz=1.0, t0_s=float("nan"))
+    assert str(info.value) == "t0_s must be a finite real number, got nan"
+
+
+def test_analyze_harmonics_refuses_harmonics_at_the_nyquist_limit():
+    """K·f0 = 5 · 100 Hz reaches fs/2 = 500 Hz (at f0 = 1 Hz, K·f0 and K/f0 would agree)."""
+    u = np.sin(2 * np.pi * 100.0 * np.arange(100) / 1000.0)  # 10 periods of 10 samples
+    with pytest.raises(ValueError) as info:
+        analyze_harmonics(u, u, fs_hz=1000.0, f0_hz=100.0, harmonics=5)
+    assert str(info.value) == ("harmonics = 5 at f0 = 100 Hz reaches the Nyquist limit "
+                               "fs/2 = 500 Hz: K·f0 must stay below it")
+    analyze_harmonics(u, u, fs_hz=1000.0, f0_hz=100.0, harmonics=4)  # 400 Hz: below the limit
+
+
+def test_the_input_warning_gives_the_share_of_dc_and_harmonics():
+    """u = 2 cos + 0.1 cos(3·): the harmonic content is 5 % of the fundamental."""
+    u = 2.0 * np.cos(2 * np.pi * T) + 0.1 * np.cos(6 * np.pi * T)
+    with pytest.warns(NotASinusoidWarning) as record:
+        analyze_harmonics(u, u, fs_hz=FS, f0_hz=1.0)
+    assert [str(w.message) for w in record] == [
+        "the input is not a clean sinusoid at f0: its DC and harmonic content is 5 % of the "
+        "fundamental (limit 1 %); is the input column the excitation?"]
 
 
 # --- static_hosidf ---------------------------------------------------------------------------

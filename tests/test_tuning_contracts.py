@@ -5,7 +5,9 @@ Pinned down here: the order of :meth:`SeedStudy.set_counts` (most frequent first
 recording the gain as a float; :func:`predicted_band_half_width` using the gains it is given
 (recomputed from the formula in the test); and :func:`feedforward_residual` on a run whose
 feedforward takes its sign from the measured position; :func:`choose_optimum` refusing a
-complex grid or complex costs (given as lists) with a TypeError, as the package's rule wants;
+complex grid or complex costs (given as lists) with a TypeError, as the package's rule wants, and
+:func:`zero_cost_band` a complex grid; :func:`hosidf_cost`'s ``max_harmonic`` messages and its
+float for one record;
 :func:`tune_feedforward`'s exact messages (``ff_min``, ``ff_max``, ``refine_points``, the options it
 sets itself, ``periods`` too short for ``skip_periods``, the memory estimate of the coarse
 batch, a stage that never moves), its default ``refine_levels`` (seen in the planned run count
@@ -19,10 +21,11 @@ import pytest
 from shaketable_lab import SampledReference, simulate
 from shaketable_lab.control_design import PAPER_GAINS, design_pd
 from shaketable_lab.friction import Coulomb
-from shaketable_lab.hosidf import analyze_simulation
+from shaketable_lab.hosidf import analyze_harmonics, analyze_simulation
 from shaketable_lab.simulate import MAX_CURRENT_A
-from shaketable_lab.tuning import (SeedStudy, feedforward_residual, predicted_band_half_width,
-                                   significance_across_seeds, tune_feedforward)
+from shaketable_lab.tuning import (SeedStudy, feedforward_residual, hosidf_cost,
+                                   predicted_band_half_width, significance_across_seeds,
+                                   tune_feedforward, zero_cost_band)
 from shaketable_lab.tuning.search import batch_costs, choose_optimum
 
 
@@ -111,6 +114,38 @@ def test_choose_optimum_refuses_complex_values():
         choose_optimum([0.0, 1.0 + 0.5j, 2.0, 3.0], [0.5, 0.1, 0.2, 0.4])
     with pytest.raises(TypeError):
         choose_optimum(grid, [0.5 + 0j, 0.1 + 0j, 0.2 + 0j, 0.4 + 0j])
+
+
+def test_zero_cost_band_refuses_a_complex_grid():
+    assert zero_cost_band([0, 1, 2], [0.5, 0.0, 0.0]) == (1.0, 2.0)
+    with pytest.raises(TypeError):
+        zero_cost_band([0.0, 1.0 + 0.5j, 2.0], [0.5, 0.0, 0.0])
+
+
+# --- hosidf_cost -----------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def one_record():
+    """|Y_3|/|Y_1| = 1 %, K = 10."""
+    t = np.arange(5000) / 1000.0
+    r = 0.1 * np.sin(2 * np.pi * t)
+    return analyze_harmonics(r, r + 1e-3 * np.sin(6 * np.pi * t), fs_hz=1000.0, f0_hz=1.0)
+
+
+@pytest.mark.parametrize("max_harmonic, message", [
+    (1, "max_harmonic must be a whole number >= 2, got 1"),
+    (11, "max_harmonic must be <= the analysed K = 10, got 11"),
+])
+def test_hosidf_cost_names_max_harmonic(one_record, max_harmonic, message):
+    with pytest.raises(ValueError) as info:
+        hosidf_cost(one_record, max_harmonic=max_harmonic)
+    assert str(info.value) == message
+
+
+def test_hosidf_cost_of_one_record_is_a_float(one_record):
+    for method in ("paper", "sum", "distortion"):
+        cost = hosidf_cost(one_record, method=method)
+        assert type(cost) is float and cost == pytest.approx(0.01, rel=1e-9)
 
 
 # --- tune_feedforward's option checks --------------------------------------------------------
