@@ -19,6 +19,9 @@
   give exactly the result of the same values in double precision.
 * :func:`shaketable_lab.simulate.tracking_metrics` — a non-positive amplitude is refused under
   the name ``amplitude_m``.
+* :func:`shaketable_lab.simulate.simulate_batch`'s ``ff_gains`` — a 0-d array is one gain, and
+  an array's bad element is reported as the Python value it holds (``bool True``, ``str '1.0'``),
+  as for a list.
 * :func:`shaketable_lab.simulate.delayed_loop_poles` — the poles are those of the gains passed
   (with no delay, the poles of :func:`~shaketable_lab.control_design.sampled_loop_poles`), and
   anything but a :class:`~shaketable_lab.control_design.PDGains` is refused.
@@ -41,7 +44,7 @@ from shaketable_lab.friction import LuGre, Viscous
 from shaketable_lab._validate import ParameterError, ParameterTypeError
 from shaketable_lab.io import (check_input_file, check_output_path, describe_path, read_record,
                                write_record)
-from shaketable_lab.simulate import delayed_loop_poles, tracking_metrics
+from shaketable_lab.simulate import delayed_loop_poles, simulate_batch, tracking_metrics
 
 
 # ---------------------------------------------------------------------------------------------
@@ -255,6 +258,33 @@ def test_tracking_metrics_amplitude_error_names_it(amplitude, shown):
         tracking_metrics(r, r, np.zeros(3), amplitude_m=amplitude)
     assert str(info.value) == f"amplitude_m must be > 0, got {shown}"
     assert info.value.parameters == ("amplitude_m",)
+
+
+# ---------------------------------------------------------------------------------------------
+# simulate.simulate_batch: ff_gains
+
+
+def test_simulate_batch_takes_a_0d_array_as_one_gain():
+    """``np.array(0.5)`` is the gain 0.5: one row, the run of ``ff_gains=0.5``."""
+    batch = simulate_batch(np.array(0.5), periods=1, fs_hz=1000.0, store=("y",))
+    assert batch.ff_gains.tolist() == [0.5]
+    assert batch.y.tobytes() == simulate_batch(0.5, periods=1, fs_hz=1000.0, store=("y",)).y.tobytes()
+    with pytest.raises(ParameterError) as info:
+        simulate_batch(np.array(-1.0), periods=1, fs_hz=1000.0)
+    assert str(info.value) == "ff_gains must be >= 0, got -1"
+
+
+@pytest.mark.parametrize("ff_gains, message", [
+    (np.array([True]), "ff_gains must be a real number, got bool True"),
+    (np.array(["1.0"]), "ff_gains must be a real number, got str '1.0'"),
+    (np.array([1 + 0j]), "ff_gains must be a real number, got complex complex"),
+])
+def test_simulate_batch_array_elements_are_reported_like_list_elements(ff_gains, message):
+    """An array's bad element reads as the list's would (no ``numpy.bool``/``np.str_`` text)."""
+    for given in (ff_gains, ff_gains.tolist()):
+        with pytest.raises(ParameterTypeError) as info:
+            simulate_batch(given, periods=1, fs_hz=1000.0)
+        assert str(info.value) == message
 
 
 # ---------------------------------------------------------------------------------------------
