@@ -4,19 +4,23 @@ Pinned down here: the public defaults of :func:`static_hosidf` (``n_samples``) a
 :func:`closed_loop_noise_floor` (``noise_m``, ``fs_hz`` …) against the explicit values, bit for
 bit; messages that name the parameter (``harmonics``, ``samples_per_period``, the options
 :func:`closed_loop_noise_analysis` sets itself); the sample rate carried by the closed-loop
-records; the refusal of a loop whose noise response outlasts a period; and ``k_min`` reaching
+records; the refusal of a loop whose noise response outlasts a period; ``k_min`` reaching
 :func:`calibration_rows`; the exact refusals of :func:`check_fundamental` (a batch, no
 fundamental, a stage that hardly moves) and the name ``y`` that :func:`analyze_harmonics` gives;
-:func:`analyze_harmonics`' messages for ``t0_s`` and the Nyquist limit at f0 != 1 Hz, and the
-percentage in its :class:`NotASinusoidWarning`.
+:func:`analyze_harmonics`' messages for ``t0_s``, the Nyquist limit at f0 != 1 Hz and values whose
+squares would overflow, the period slip judged over the record's length, and the percentage in
+its :class:`NotASinusoidWarning`; the names in :func:`cut_periods`' and
+:func:`single_sided_spectra`'s messages.
 """
 
 import numpy as np
 import pytest
 
-from shaketable_lab.hosidf import (NotASinusoidWarning, analyze_harmonics, calibration_rows, check_fundamental,
-                                   closed_loop_noise_analysis, closed_loop_noise_floor,
-                                   flagged_fraction, noise_only_analysis, static_hosidf, with_eta)
+from shaketable_lab.hosidf import (NotASinusoidWarning, analyze_harmonics, calibration_rows,
+                                   check_fundamental, closed_loop_noise_analysis,
+                                   closed_loop_noise_floor, cut_periods, flagged_fraction,
+                                   noise_only_analysis, single_sided_spectra, static_hosidf,
+                                   with_eta)
 
 FS = 1000.0
 T = np.arange(5000) / FS
@@ -85,6 +89,53 @@ def test_the_input_warning_gives_the_share_of_dc_and_harmonics():
     assert [str(w.message) for w in record] == [
         "the input is not a clean sinusoid at f0: its DC and harmonic content is 5 % of the "
         "fundamental (limit 1 %); is the input column the excitation?"]
+
+
+@pytest.mark.parametrize("which, scale", [("u", 1e200), ("y", -3e160)])
+def test_analyze_harmonics_refuses_values_whose_squares_overflow(which, scale):
+    """|values| above 1e150 are refused by name: Eq. 4 squares them."""
+    u, y = R.copy(), R.copy()
+    if which == "u":
+        u = u * (scale / 0.1)
+    else:
+        y = y * (scale / -0.1)
+    with pytest.raises(ValueError) as info:
+        analyze_harmonics(u, y, fs_hz=FS, f0_hz=1.0)
+    assert str(info.value) == (
+        f"{which} holds values up to {abs(scale):.3g}, beyond 1e+150: their squares "
+        "(the variances of Eq. 4) would overflow; rescale the record")
+
+
+def test_analyze_harmonics_judges_the_period_slip_over_the_whole_record():
+    """fs/f0 = 100.005: 0.005 sample of slip per period.  Over 1.5 periods (0.0075 <= 0.01) the
+    rate is accepted and the record is refused as too short; over 2.5 periods (0.0125) the slip
+    is what is reported, before the record's length (longer records would still slip)."""
+    fs, f0 = 1000.0, 1000.0 / 100.005
+    u = np.sin(2 * np.pi * f0 * np.arange(250) / fs)
+    with pytest.raises(ValueError) as info:
+        analyze_harmonics(u[:150], u[:150], fs_hz=fs, f0_hz=f0)
+    assert str(info.value) == ("at least 2 whole periods are needed after skipping 1; the record "
+                               "holds 1 periods of 100 samples")
+    with pytest.raises(ValueError) as info:
+        analyze_harmonics(u, u, fs_hz=fs, f0_hz=f0)
+    assert str(info.value) == (
+        "fs_hz must make fs a whole multiple of f0 (a whole number of samples per period): "
+        "fs = 1000 Hz and f0 = 9.9995 Hz give fs/f0 = 100.005, and over 2.49988 period(s) the "
+        "period boundaries would slip by more than 0.01 sample")
+
+
+# --- cut_periods and single_sided_spectra ----------------------------------------------------
+
+def test_cut_periods_names_fs_hz():
+    with pytest.raises(ValueError) as info:
+        cut_periods(R, -1.0, 1.0)
+    assert str(info.value) == "fs_hz must be > 0, got -1"
+
+
+def test_single_sided_spectra_names_harmonics():
+    with pytest.raises(ValueError) as info:
+        single_sided_spectra(np.zeros((2, 10)), 0, fs_hz=10.0, f0_hz=1.0)
+    assert str(info.value) == "harmonics must be a whole number >= 1, got 0"
 
 
 # --- static_hosidf ---------------------------------------------------------------------------
