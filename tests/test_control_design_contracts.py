@@ -1,5 +1,7 @@
 """Contracts of ``control_design`` that the other tests leave open.
 
+* :func:`design_pd` — the two float-range refusals: an ``f_n_hz`` whose K_P underflows, and a
+  ``zeta`` whose K_D overflows, each with its full message naming the parameter.
 * :func:`second_order_target` — its errors name the parameter at fault (``zeta``,
   ``f_n_hz``), and the system's signals are labelled ``r`` (input) and ``x`` (output), like
   :func:`closed_loop_transfer_function`'s.
@@ -24,6 +26,29 @@ from shaketable_lab.control_design import (PAPER_GAINS, closed_loop_transfer_fun
                                            is_sampled_loop_stable, minimum_stable_sample_rate,
                                            peak_magnitude, sampled_characteristic_polynomial,
                                            second_order_target)
+
+
+# ---------------------------------------------------------------------------------------------
+# design_pd
+
+
+def test_design_pd_refuses_an_f_n_whose_k_p_underflows():
+    """f_n = 1e-200 Hz: ω_n² underflows to 0, refused under ``f_n_hz`` with the usable range."""
+    with pytest.raises(ParameterError) as info:
+        design_pd(f_n_hz=1e-200)
+    assert str(info.value) == ("f_n_hz = 1e-200 Hz gives K_P = K_f·ω_n² = 0 A/m, outside the "
+                               "float range; choose a natural frequency between about 1e-150 "
+                               "and 1e150 Hz")
+    assert info.value.parameters == ("f_n_hz",)
+
+
+def test_design_pd_refuses_a_zeta_whose_k_d_overflows():
+    """ζ = 1e300 at 10 GHz: K_P is finite but 2ζω_n·K_f is not, refused under ``zeta``."""
+    with pytest.raises(ParameterError) as info:
+        design_pd(zeta=1e300, f_n_hz=1e10)
+    assert str(info.value) == ("zeta = 1e+300 with f_n = 1e+10 Hz gives K_D = 2ζω_n·K_f = inf "
+                               "A·s/m, outside the float range")
+    assert info.value.parameters == ("zeta",)
 
 
 # ---------------------------------------------------------------------------------------------

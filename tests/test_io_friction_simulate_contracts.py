@@ -19,9 +19,14 @@
   give exactly the result of the same values in double precision.
 * :func:`shaketable_lab.simulate.tracking_metrics` — a non-positive amplitude is refused under
   the name ``amplitude_m``.
-* :func:`shaketable_lab.simulate.simulate_batch`'s ``ff_gains`` — a 0-d array is one gain, and
-  an array's bad element is reported as the Python value it holds (``bool True``, ``str '1.0'``),
-  as for a list.
+* :func:`shaketable_lab.simulate.simulate` — the default ``stribeck_substeps`` is 20 (bit for
+  bit), and an ``ff_gain`` over the model's current range is refused with unit and reason.
+* :func:`shaketable_lab.simulate.simulate_batch` — ``ff_gains``: a 0-d array is one gain, a 2-D
+  one is refused, an array's bad element is reported as the Python value it holds (``bool
+  True``, ``str '1.0'``), as for a list, a gain over the range is refused with unit and reason;
+  a ``friction`` of the wrong type is named; and ``plant``, ``encoder_resolution_m``,
+  ``limits`` and ``lugre_substeps`` reach the run (the batch row equals :func:`simulate`'s run
+  with the same keyword, bit for bit, and differs from the run without it).
 * :func:`shaketable_lab.simulate.delayed_loop_poles` — the poles are those of the gains passed
   (with no delay, the poles of :func:`~shaketable_lab.control_design.sampled_loop_poles`), and
   anything but a :class:`~shaketable_lab.control_design.PDGains` is refused.
@@ -40,11 +45,16 @@ import pytest
 import shaketable_lab.io as sio
 
 from shaketable_lab.control_design import PAPER_GAINS, design_pd, sampled_loop_poles
-from shaketable_lab.friction import LuGre, Viscous
+import dataclasses
+
+from shaketable_lab.friction import LuGre, Stribeck, Viscous
 from shaketable_lab._validate import ParameterError, ParameterTypeError
 from shaketable_lab.io import (check_input_file, check_output_path, describe_path, read_record,
                                write_record)
-from shaketable_lab.simulate import delayed_loop_poles, simulate_batch, tracking_metrics
+from shaketable_lab.plant import PAPER_PLANT
+from shaketable_lab.simulate import (MAX_CURRENT_A, delayed_loop_poles, simulate, simulate_batch,
+                                     tracking_metrics)
+from shaketable_lab.tables import TableLimits
 
 
 # ---------------------------------------------------------------------------------------------
@@ -261,6 +271,27 @@ def test_tracking_metrics_amplitude_error_names_it(amplitude, shown):
 
 
 # ---------------------------------------------------------------------------------------------
+# simulate.simulate
+
+SHORT = {"periods": 1, "fs_hz": 1000.0}  # one 1 Hz period at 1 kHz: 1000 samples
+
+
+def test_simulate_default_stribeck_substeps_is_20():
+    """The default sub-step count of the Stribeck law is 20: same run, bit for bit."""
+    friction = Stribeck(2.0, 3.0)
+    default = simulate(friction=friction, **SHORT)
+    assert default.x.tobytes() == simulate(friction=friction, stribeck_substeps=20, **SHORT).x.tobytes()
+    assert default.x.tobytes() != simulate(friction=friction, stribeck_substeps=21, **SHORT).x.tobytes()
+
+
+def test_simulate_ff_gain_over_the_current_range_is_refused_with_unit_and_reason():
+    with pytest.raises(ParameterError) as info:
+        simulate(ff_gain=2 * MAX_CURRENT_A, **SHORT)
+    assert str(info.value) == (f"ff_gain must be at most {MAX_CURRENT_A:g} A (the model's current "
+                               f"range), got {2 * MAX_CURRENT_A:.0f} A")
+
+
+# ---------------------------------------------------------------------------------------------
 # simulate.simulate_batch: ff_gains
 
 
@@ -285,6 +316,70 @@ def test_simulate_batch_array_elements_are_reported_like_list_elements(ff_gains,
         with pytest.raises(ParameterTypeError) as info:
             simulate_batch(given, periods=1, fs_hz=1000.0)
         assert str(info.value) == message
+
+
+def test_simulate_batch_refuses_a_2d_ff_gains_array():
+    with pytest.raises(ParameterError) as info:
+        simulate_batch(np.zeros((2, 2)), **SHORT)
+    assert str(info.value) == "ff_gains must be 1-D, got shape (2, 2)"
+
+
+def test_simulate_batch_ff_gain_over_the_current_range_is_refused_with_unit_and_reason():
+    with pytest.raises(ParameterError) as info:
+        simulate_batch([0.0, 2 * MAX_CURRENT_A], **SHORT)
+    assert str(info.value) == (f"ff_gains must be at most {MAX_CURRENT_A:g} A (the model's "
+                               f"current range), got {2 * MAX_CURRENT_A:.0f} A")
+
+
+# ---------------------------------------------------------------------------------------------
+# simulate.simulate_batch: the other keywords reach the run
+
+
+def test_simulate_batch_friction_of_the_wrong_type_is_named():
+    with pytest.raises(ParameterTypeError) as info:
+        simulate_batch(friction="coulomb", **SHORT)
+    assert str(info.value) == ("friction must be a Friction model, a list or tuple of them, or "
+                               "None, got str")
+
+
+def _same_run(batch_kwargs, store="x"):
+    """The batch's only row and :func:`simulate`'s run with the same keywords."""
+    batch = simulate_batch(0.0, store=(store,), **SHORT, **batch_kwargs)
+    single = simulate(ff_gain=0.0, **SHORT, **batch_kwargs)
+    return getattr(batch, store)[0], getattr(single, store), batch
+
+
+def test_simulate_batch_uses_the_plant_given():
+    heavy = dataclasses.replace(PAPER_PLANT, total_mass_kg=30.0)
+    row, single, batch = _same_run({"plant": heavy})
+    assert batch.settings.plant == heavy
+    assert row.tobytes() == single.tobytes()
+    assert row.tobytes() != simulate_batch(0.0, store=("x",), **SHORT).x[0].tobytes()
+
+
+def test_simulate_batch_uses_the_encoder_resolution_given():
+    """The measured position is quantised to the encoder's step (here 10 µm)."""
+    row, single, batch = _same_run({"encoder_resolution_m": 1e-5}, store="y")
+    assert batch.settings.encoder_resolution_m == 1e-5
+    assert row.tobytes() == single.tobytes()
+    np.testing.assert_allclose(row / 1e-5, np.round(row / 1e-5), rtol=0, atol=1e-6)
+
+
+def test_simulate_batch_checks_the_limits_given():
+    """A 0.1 m reference on a ±0.05 m stroke is refused, as by :func:`simulate`."""
+    limits = TableLimits(stroke_m=0.05, name="a short table")
+    message = "reference position peak 0.1 m exceeds the stroke ±0.05 m of a short table"
+    with pytest.raises(ValueError, match="^" + re.escape(message) + "$"):
+        simulate(limits=limits, **SHORT)
+    with pytest.raises(ValueError, match="^" + re.escape(message) + "$"):
+        simulate_batch(0.0, limits=limits, **SHORT)
+
+
+def test_simulate_batch_uses_the_lugre_substeps_given():
+    row, single, _ = _same_run({"friction": LuGre(), "lugre_substeps": 3})
+    assert row.tobytes() == single.tobytes()
+    automatic = simulate_batch(0.0, friction=LuGre(), store=("x",), **SHORT).x[0]
+    assert row.tobytes() != automatic.tobytes()
 
 
 # ---------------------------------------------------------------------------------------------
