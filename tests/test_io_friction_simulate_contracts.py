@@ -17,6 +17,10 @@
 * :meth:`shaketable_lab.friction.LuGre.level` and :meth:`~shaketable_lab.friction.LuGre.dynamic_force`
   — computed in double precision whatever the input's float type: single-precision velocities
   give exactly the result of the same values in double precision.
+* the run's checks (``simulate``): the type errors for ``plant``, ``gains`` and ``reference``
+  and the ``ff_sign`` and ``noise_m`` messages, each naming its parameter; the work-budget
+  refusal naming the row that needs the most sub-steps, and, for LuGre with 2σ1 = σ2, the
+  bristle damping first.
 * :func:`shaketable_lab.simulate.tracking_metrics` — a non-positive amplitude is refused under
   the name ``amplitude_m``.
 * :func:`shaketable_lab.simulate.simulate` — the default ``stribeck_substeps`` is 20 (bit for
@@ -255,6 +259,52 @@ def test_lugre_dynamic_force_is_computed_in_double_precision():
     out = f.dynamic_force(V32, Z)
     assert out.dtype == np.float64
     assert out.tobytes() == f.dynamic_force(V32.astype(np.float64), Z).tobytes()
+
+
+# ---------------------------------------------------------------------------------------------
+# simulate: argument checks and the work budget
+
+
+@pytest.mark.parametrize("kwargs, error, message, name", [
+    ({"plant": "x"}, ParameterTypeError, "plant must be a PlantParameters, got str", "plant"),
+    ({"gains": "x"}, ParameterTypeError, "gains must be a PDGains (see design_pd), got str",
+     "gains"),
+    ({"reference": "x"}, ParameterTypeError,
+     "reference must be a SineReference, a SampledReference or None, got str", "reference"),
+    ({"ff_sign": "bad"}, ParameterError,
+     "ff_sign must be one of 'reference', 'measured', got 'bad'", "ff_sign"),
+    ({"noise_m": 2e3}, ParameterError, "noise_m must be at most 1000 m, got 2000 m", "noise_m"),
+])
+def test_simulate_argument_errors_name_the_parameter(kwargs, error, message, name):
+    with pytest.raises(error) as info:
+        simulate(**SHORT, **kwargs)
+    assert str(info.value) == message
+    assert info.value.parameters[0] == name
+
+
+def test_work_budget_names_the_row_with_the_most_substeps(monkeypatch):
+    """Stribeck (20 sub-steps) then Coulomb (1): the Stribeck row is the one reported."""
+    monkeypatch.setenv("SHAKETABLE_LAB_MAX_SUBSTEPS", "5000")
+    with pytest.raises(ParameterError) as info:
+        simulate_batch([0.0, 0.0], friction=[Stribeck(2.0, 3.0), Viscous()], **SHORT)
+    assert str(info.value) == ("stribeck_substeps = 20 sub-steps per sample over 1000 samples × "
+                               "2 row(s) would take about 2.1e+04 integrator sub-steps, beyond "
+                               "the budget of 5e+03 (SHAKETABLE_LAB_MAX_SUBSTEPS)")
+    assert info.value.parameters == ("stribeck_substeps",)
+
+
+def test_work_budget_for_lugre_names_the_damping_first_on_a_tie(monkeypatch):
+    """Damping-limited LuGre with 2σ1 = σ2 exactly: σ1 is named first, then σ2, then σ0."""
+    monkeypatch.setenv("SHAKETABLE_LAB_MAX_SUBSTEPS", "5000")
+    f = LuGre(bristle_stiffness_a_per_m=10.0, bristle_damping_a_s_per_m=300.0,
+              viscous_a_s_per_m=600.0)
+    with pytest.raises(ParameterError) as info:
+        simulate(friction=f, **SHORT)
+    assert info.value.parameters == ("bristle_damping_a_s_per_m", "viscous_a_s_per_m",
+                                     "bristle_stiffness_a_per_m", "fs_hz")
+    assert str(info.value).startswith("LuGre friction with bristle_damping_a_s_per_m = 300, "
+                                      "viscous_a_s_per_m = 600 and bristle_stiffness_a_per_m = 10 "
+                                      "needs 12 sub-steps per sample at fs_hz = 1000 Hz; ")
 
 
 # ---------------------------------------------------------------------------------------------
