@@ -18,9 +18,10 @@
   — computed in double precision whatever the input's float type: single-precision velocities
   give exactly the result of the same values in double precision.
 * the run's checks (``simulate``): the type errors for ``plant``, ``gains`` and ``reference``
-  and the ``ff_sign`` and ``noise_m`` messages, each naming its parameter; the work-budget
+  and the ``ff_sign``, ``noise_m`` and ``amplitude_m`` messages, each naming its parameter; the work-budget
   refusal naming the row that needs the most sub-steps, and, for LuGre with 2σ1 = σ2, the
-  bristle damping first.
+  bristle damping first; a run whose state overflowed (the kernel stubbed to return inf) is
+  refused in one sentence.
 * :func:`shaketable_lab.simulate.tracking_metrics` — a non-positive amplitude is refused under
   the name ``amplitude_m``.
 * :func:`shaketable_lab.simulate.simulate` — the default ``stribeck_substeps`` is 20 (bit for
@@ -274,6 +275,8 @@ def test_lugre_dynamic_force_is_computed_in_double_precision():
     ({"ff_sign": "bad"}, ParameterError,
      "ff_sign must be one of 'reference', 'measured', got 'bad'", "ff_sign"),
     ({"noise_m": 2e3}, ParameterError, "noise_m must be at most 1000 m, got 2000 m", "noise_m"),
+    ({"amplitude_m": 2e3}, ParameterError, "amplitude_m must be at most 1000 m, got 2000 m",
+     "amplitude_m"),
 ])
 def test_simulate_argument_errors_name_the_parameter(kwargs, error, message, name):
     with pytest.raises(error) as info:
@@ -305,6 +308,23 @@ def test_work_budget_for_lugre_names_the_damping_first_on_a_tie(monkeypatch):
     assert str(info.value).startswith("LuGre friction with bristle_damping_a_s_per_m = 300, "
                                       "viscous_a_s_per_m = 600 and bristle_stiffness_a_per_m = 10 "
                                       "needs 12 sub-steps per sample at fs_hz = 1000 Hz; ")
+
+
+def test_a_run_whose_state_overflowed_is_refused(monkeypatch):
+    """Non-finite output from the kernel: a ValueError saying so, not inf in the result."""
+    import shaketable_lab._kernel as kernel
+
+    def overflowed(r, *args, store, **kwargs):
+        out = {name: np.full((1, r.size), np.inf) for name in store}
+        out["clipped"] = np.zeros(1)
+        return out
+
+    monkeypatch.setattr(kernel, "run", overflowed)
+    with pytest.raises(ValueError) as info:
+        simulate(**SHORT)
+    assert str(info.value) == ("the simulation left the range of float64 numbers (the state "
+                               "overflowed): the loop's parameters are beyond what the model "
+                               "can represent")
 
 
 # ---------------------------------------------------------------------------------------------
