@@ -21,7 +21,8 @@
   and the ``ff_sign``, ``noise_m`` and ``amplitude_m`` messages, each naming its parameter; the work-budget
   refusal naming the row that needs the most sub-steps, and, for LuGre with 2σ1 = σ2, the
   bristle damping first; a run whose state overflowed (the kernel stubbed to return inf) is
-  refused in one sentence.
+  refused in one sentence; a ``duration_s`` shorter than one period of f0 is refused, one period
+  exactly is accepted.
 * :func:`shaketable_lab.simulate.tracking_metrics` — a non-positive amplitude is refused under
   the name ``amplitude_m``.
 * :func:`shaketable_lab.simulate.simulate` — the default ``stribeck_substeps`` is 20 (bit for
@@ -308,6 +309,15 @@ def test_work_budget_for_lugre_names_the_damping_first_on_a_tie(monkeypatch):
     assert str(info.value).startswith("LuGre friction with bristle_damping_a_s_per_m = 300, "
                                       "viscous_a_s_per_m = 600 and bristle_stiffness_a_per_m = 10 "
                                       "needs 12 sub-steps per sample at fs_hz = 1000 Hz; ")
+
+
+def test_duration_must_cover_one_period_of_f0():
+    """Half a 0.5 Hz period is refused; one whole 2 Hz period (0.5 s) is a run of 500 samples."""
+    with pytest.raises(ParameterError) as info:
+        simulate(f0_hz=0.5, duration_s=1.0, fs_hz=1000.0)
+    assert str(info.value) == "duration_s must cover at least one period (>= 2 s), got 1 s"
+    assert info.value.parameters == ("duration_s",)
+    assert simulate(f0_hz=2.0, duration_s=0.5, fs_hz=1000.0).t.size == 500
 
 
 def test_a_run_whose_state_overflowed_is_refused(monkeypatch):
