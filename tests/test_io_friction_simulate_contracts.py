@@ -21,7 +21,8 @@
   and the ``ff_sign``, ``noise_m`` and ``amplitude_m`` messages, each naming its parameter; the work-budget
   refusal naming the row that needs the most sub-steps, and, for LuGre with 2σ1 = σ2, the
   bristle damping first; a run whose state overflowed (the kernel stubbed to return inf) is
-  refused in one sentence; a ``duration_s`` shorter than one period of f0 is refused, one period
+  refused in one sentence; the messages for fs not a whole multiple of f0, a sampled reference
+  too short for ``duration_s`` and a run under 2 samples; a ``duration_s`` shorter than one period of f0 is refused, one period
   exactly is accepted.
 * :func:`shaketable_lab.simulate.tracking_metrics` — a non-positive amplitude is refused under
   the name ``amplitude_m``.
@@ -318,6 +319,22 @@ def test_duration_must_cover_one_period_of_f0():
     assert str(info.value) == "duration_s must cover at least one period (>= 2 s), got 1 s"
     assert info.value.parameters == ("duration_s",)
     assert simulate(f0_hz=2.0, duration_s=0.5, fs_hz=1000.0).t.size == 500
+
+
+def test_run_length_messages():
+    """fs not a whole multiple of f0, a sampled reference too short, a run under 2 samples."""
+    from shaketable_lab.signals import SampledReference
+
+    with pytest.raises(ParameterError) as info:
+        simulate(f0_hz=1.0, fs_hz=1000.5, periods=1)
+    assert info.value.parameters[0] == "fs_hz" and str(info.value).startswith("fs_hz ")
+    ref = SampledReference(np.sin(np.linspace(0.0, 1.0, 100)), fs_hz=1000.0)
+    with pytest.raises(ParameterError) as info:
+        simulate(reference=ref, fs_hz=1000.0, duration_s=1.0)
+    assert str(info.value) == "duration_s asks for 1000 samples but the reference has 100"
+    with pytest.raises(ValueError) as info:
+        simulate(reference=ref, fs_hz=1000.0, duration_s=0.001)
+    assert str(info.value) == "the run must hold at least 2 samples, got 1"
 
 
 def test_a_run_whose_state_overflowed_is_refused(monkeypatch):
