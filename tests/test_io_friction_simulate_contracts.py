@@ -22,8 +22,9 @@
   refusal naming the row that needs the most sub-steps, and, for LuGre with 2σ1 = σ2, the
   bristle damping first; a run whose state overflowed (the kernel stubbed to return inf) is
   refused in one sentence; the messages for fs not a whole multiple of f0, a sampled reference
-  too short for ``duration_s`` and a run under 2 samples; a ``duration_s`` shorter than one period of f0 is refused, one period
-  exactly is accepted.
+  too short for ``duration_s`` and a run under 2 samples; a ``duration_s`` shorter than one
+  period of f0 is refused, one period exactly is accepted; an unstable delay's message gives
+  the largest pole modulus *with* the derivative filter.
 * :func:`shaketable_lab.simulate.tracking_metrics` — a non-positive amplitude is refused under
   the name ``amplitude_m``.
 * :func:`shaketable_lab.simulate.simulate` — the default ``stribeck_substeps`` is 20 (bit for
@@ -335,6 +336,16 @@ def test_run_length_messages():
     with pytest.raises(ValueError) as info:
         simulate(reference=ref, fs_hz=1000.0, duration_s=0.001)
     assert str(info.value) == "the run must hold at least 2 samples, got 1"
+
+
+def test_unstable_delay_message_uses_the_filtered_loop():
+    from shaketable_lab.simulate import largest_stable_delay
+
+    largest = largest_stable_delay(PAPER_GAINS, 1000.0, 100.0)
+    rho = float(np.max(np.abs(delayed_loop_poles(PAPER_GAINS, 1000.0, 100.0, largest + 1))))
+    with pytest.raises(ParameterError) as info:
+        simulate(fs_hz=1000.0, derivative_cutoff_hz=100.0, delay_samples=largest + 1, periods=1)
+    assert f"unstable (largest pole modulus {rho:.6g}); " in str(info.value)
 
 
 def test_a_run_whose_state_overflowed_is_refused(monkeypatch):
