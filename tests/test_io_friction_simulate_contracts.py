@@ -13,7 +13,8 @@
 * :func:`shaketable_lab.io.read_record` — the exact messages for a folder given as the CSV
   file ("is a folder, not a CSV file") and for a header naming a column twice or leaving one
   unnamed (the header quoted back as written, comma-separated).
-* :class:`shaketable_lab.friction.Viscous` — its defaults, F_c = 2 A and b = 5 A·s/m.
+* :class:`shaketable_lab.friction.Viscous` — its defaults, F_c = 2 A and b = 5 A·s/m; a negative
+  or NaN ``static_a`` is refused under that name.
 * :meth:`shaketable_lab.friction.LuGre.level` and :meth:`~shaketable_lab.friction.LuGre.dynamic_force`
   — computed in double precision whatever the input's float type: single-precision velocities
   give exactly the result of the same values in double precision.
@@ -239,6 +240,17 @@ def test_viscous_defaults_are_2_a_and_5_a_s_per_m():
     assert f.kernel_parameters() == Viscous(2.0, 5.0).kernel_parameters()
     # F = F_c sgn(v) + b v at ±0.1 m/s
     assert f.force([-0.1, 0.1]).tolist() == [-2.0 - 5.0 * 0.1, 2.0 + 5.0 * 0.1]
+
+
+@pytest.mark.parametrize("static_a, message", [
+    (-1.0, "static_a must be >= 0, got -1"),
+    (float("nan"), "static_a must be a finite real number, got nan"),
+])
+def test_friction_static_level_errors_name_static_a(static_a, message):
+    with pytest.raises(ParameterError) as info:
+        Stribeck(coulomb_a=0.0, static_a=static_a)
+    assert str(info.value) == message
+    assert info.value.parameters == ("static_a",)
 
 
 # ---------------------------------------------------------------------------------------------
