@@ -25,7 +25,8 @@
   refused in one sentence; the messages for fs not a whole multiple of f0, a sampled reference
   too short for ``duration_s`` and a run under 2 samples; a ``duration_s`` shorter than one
   period of f0 is refused, one period exactly is accepted; an unstable delay's message gives
-  the largest pole modulus *with* the derivative filter.
+  the largest pole modulus *with* the derivative filter; the memory budget counts the four
+  signals a single run keeps.
 * :func:`shaketable_lab.simulate.tracking_metrics` — a non-positive amplitude is refused under
   the name ``amplitude_m``.
 * :func:`shaketable_lab.simulate.simulate` — the default ``stribeck_substeps`` is 20 (bit for
@@ -358,6 +359,19 @@ def test_unstable_delay_message_uses_the_filtered_loop():
     with pytest.raises(ParameterError) as info:
         simulate(fs_hz=1000.0, derivative_cutoff_hz=100.0, delay_samples=largest + 1, periods=1)
     assert f"unstable (largest pole modulus {rho:.6g}); " in str(info.value)
+
+
+def test_memory_budget_counts_the_four_signals_simulate_keeps(monkeypatch):
+    """1000 samples: 104 000 B with x, y, i and the friction force (96 000 B with three)."""
+    from shaketable_lab.simulate import run_memory_bytes
+
+    assert run_memory_bytes(1000, 1, 4) == 8 * 1000 * (9 + 4)
+    monkeypatch.setenv("SHAKETABLE_LAB_MAX_MEMORY", "100000")
+    with pytest.raises(ParameterError) as info:
+        simulate(**SHORT)
+    assert str(info.value) == ("a run of periods = 1 period(s) × fs_hz/f0_hz = 1000 samples per "
+                               "period (1e+03 samples) would need about 102 KiB of memory, beyond "
+                               "the budget of 97.7 KiB (SHAKETABLE_LAB_MAX_MEMORY)")
 
 
 def test_a_run_whose_state_overflowed_is_refused(monkeypatch):
