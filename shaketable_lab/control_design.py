@@ -149,7 +149,7 @@ def design_pd(zeta: float = 0.75, f_n_hz: float = 15.0,
     if not isinstance(plant, PlantParameters):
         raise ValueError(f"plant must be a PlantParameters, got {type(plant).__name__}")
     w_n = 2.0 * math.pi * f_n_hz
-    K_P, K_D = plant.K_f * w_n**2, 2.0 * zeta * w_n * plant.K_f
+    K_P, K_D = plant.K_f * w_n * w_n, 2.0 * zeta * w_n * plant.K_f  # w_n**2 raises OverflowError
     if not (math.isfinite(K_P) and K_P > 0):  # K_P depends on f_n alone
         raise _validate.ParameterError(
             f"{{0}} = {f_n_hz:g} Hz gives K_P = K_f·ω_n² = {K_P:.3g} A/m, outside the float "
@@ -412,8 +412,7 @@ def minimum_stable_sample_rate(gains: PDGains = PAPER_GAINS,
         return is_sampled_loop_stable(gains, fs, derivative_cutoff_hz)
 
     while not stable(hi):
-        hi *= 4.0
-        if hi > 1e9:
+        if hi >= 1e9:
             if derivative_cutoff_hz:
                 raise _validate.ParameterError(
                     f"{{0}} = {derivative_cutoff_hz:g} Hz filters the D term so much that no "
@@ -422,6 +421,7 @@ def minimum_stable_sample_rate(gains: PDGains = PAPER_GAINS,
                     "derivative_cutoff_hz")
             raise ValueError(f"no sample rate below 1 GHz makes the sampled PD loop stable "
                              f"with K_P = {gains.K_P:.4g}, K_D = {gains.K_D:.4g}")
+        hi = min(4.0 * hi, 1e9)  # the last bracket is 1 GHz itself, checked before refusing
     if stable(lo):
         return lo
     while hi - lo > 1e-6 * hi:

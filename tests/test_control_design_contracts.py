@@ -42,6 +42,14 @@ def test_design_pd_refuses_an_f_n_whose_k_p_underflows():
     assert info.value.parameters == ("f_n_hz",)
 
 
+def test_design_pd_refuses_an_f_n_whose_k_p_overflows_with_a_value_error():
+    """ω_n² beyond the float range is the documented ValueError naming f_n_hz, not OverflowError."""
+    with pytest.raises(ParameterError) as info:
+        design_pd(f_n_hz=1e160)
+    assert info.value.parameters == ("f_n_hz",)
+    assert str(info.value).startswith("f_n_hz = 1e+160 Hz gives K_P = K_f·ω_n² = inf A/m")
+
+
 def test_design_pd_refuses_a_zeta_whose_k_d_overflows():
     """ζ = 1e300 at 10 GHz: K_P is finite but 2ζω_n·K_f is not, refused under ``zeta``."""
     with pytest.raises(ParameterError) as info:
@@ -104,9 +112,9 @@ def test_minimum_stable_sample_rate_refuses_a_limit_just_above_1_ghz():
     """Lowest stable rate between 1 GHz and 1 GHz + 0.5 Hz: refused, not returned.
 
     The gains are placed (ζ ≈ 0.195, f_n ≈ 97.7 MHz) so that the upward search, which starts
-    at f_n/100 and multiplies by 4, lands on 1e9 + 0.5 Hz, and the loop is unstable at 1 GHz
-    but stable at 1e9 + 0.5 Hz.  No rate below 1 GHz is stable, so the documented refusal is
-    the right answer.
+    at f_n/100 and multiplies by 4, would land on 1e9 + 0.5 Hz, and the loop is unstable at
+    1 GHz but stable at 1e9 + 0.5 Hz.  No rate below 1 GHz is stable, so the documented refusal
+    is the right answer.
     """
     f_n = 100.0 * (1e9 + 0.5) / 1024.0
     gains = design_pd(zeta=0.1951261575, f_n_hz=f_n)

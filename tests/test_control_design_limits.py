@@ -174,7 +174,10 @@ def test_stable_at_the_returned_rate_and_unstable_just_below_it(gains, cutoff_hz
     assert _radius(gains, fs * (1 - 1.01e-6), cutoff_hz) > 1.0
 
 
-@pytest.mark.parametrize("zeta, f_n", [(0.75, 15.0), (0.75, 150.0), (0.75, 0.001), (2.0, 3.0)])
+# (800, 1e5): limit ≈ 5.03e8 Hz, between the search's last bracket below 1 GHz (4^n·1 kHz ≈ 2.7e8)
+# and 1 GHz, which the search once refused
+@pytest.mark.parametrize("zeta, f_n", [(0.75, 15.0), (0.75, 150.0), (0.75, 0.001), (2.0, 3.0),
+                                       (800.0, 1e5)])
 def test_the_unfiltered_limit_is_the_closed_form_to_one_part_per_million(zeta, f_n):
     g = design_pd(zeta, f_n)
     exact, found = _unfiltered_limit_hz(g), minimum_stable_sample_rate(g)
