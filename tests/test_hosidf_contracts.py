@@ -182,6 +182,25 @@ def test_closed_loop_records_keep_the_sample_rate():
     assert a.output_periods.shape == (2, 2, 11)
 
 
+def test_closed_loop_records_keep_every_analysed_period_of_the_input():
+    """Each seed's row holds the reference's N analysed periods, as one analysis has them.
+
+    U is then the mean over those periods, as for any record (it was once period 0 alone,
+    which a reference that is not the same in every period would get wrong).
+    """
+    from shaketable_lab.friction import NoFriction
+    from shaketable_lab.hosidf import analyze_simulation
+    from shaketable_lab.simulate import simulate_batch
+
+    a = closed_loop_noise_analysis(seeds=range(2), periods=4)
+    one = analyze_simulation(simulate_batch([0.0], NoFriction(), noise_m=1e-4, seed=0,
+                                            store=("y",), periods=4))
+    assert a.input_periods.shape == (2, 3, 11)
+    for row in a.input_periods:
+        np.testing.assert_array_equal(row, one.input_periods)
+    np.testing.assert_array_equal(a.U[0], one.input_periods.mean(axis=0))
+
+
 # --- closed_loop_noise_floor -----------------------------------------------------------------
 
 def test_closed_loop_noise_floor_defaults_are_the_documented_values():

@@ -90,7 +90,7 @@ def closed_loop_noise_analysis(*, seeds=range(100), ff_gain: float = 0.0, fricti
         a = analyze_simulation(batch, harmonics=harmonics, skip_periods=skip_periods, eta=eta,
                                floor_ratio=floor_ratio)
         first = a if first is None else first
-        inputs.append(a.input_periods[0])
+        inputs.append(a.input_periods)  # (N, K + 1): the reference, the same for every seed
         outputs.append(a.output_periods[0])
     return HarmonicAnalysis(first.f0_hz, first.fs_hz, first.k, first.n_periods, first.eta,
                             first.floor_ratio, _frozen(np.array(inputs)), _frozen(np.array(outputs)))
