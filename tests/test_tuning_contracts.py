@@ -15,6 +15,8 @@ given to ``progress``), ``floor_ratio`` reaching the costs, and ``periods`` play
 a sampled reference.
 """
 
+import math
+
 import numpy as np
 import pytest
 
@@ -107,19 +109,46 @@ def test_feedforward_residual_with_the_measured_sign():
 
 def test_choose_optimum_refuses_complex_values():
     """FF and J are real: a complex grid, or complex costs without a zero-cost band, are a
-    TypeError, not ordered as complex numbers (the rule of ``shaketable_lab._validate``)."""
+    TypeError naming the argument, not ordered as complex numbers (the rule of
+    ``shaketable_lab._validate``)."""
     grid = [0.0, 1.0, 2.0, 3.0]
     assert choose_optimum(grid, [0.5, 0.1, 0.2, 0.4]) == (1.0, None)
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match="^ff_grid must be an array of real numbers"):
         choose_optimum([0.0, 1.0 + 0.5j, 2.0, 3.0], [0.5, 0.1, 0.2, 0.4])
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match="^cost must be an array of real numbers"):
         choose_optimum(grid, [0.5 + 0j, 0.1 + 0j, 0.2 + 0j, 0.4 + 0j])
+    with pytest.raises(TypeError, match="^cost must be an array of real numbers"):
+        choose_optimum(grid, [0.5 + 0j, 0.0 + 0j, 0.0 + 0j, 0.4 + 0j])  # with a band, too
+
+
+@pytest.mark.parametrize("cost, error, message", [
+    (["9", "10", "11", "12"], TypeError, "cost must be an array of real numbers, got an array of dtype <U2"),
+    ([None, 1.0, 2.0, 3.0], TypeError, "cost must be an array of real numbers, got an array of dtype object"),
+    ([0.5, float("nan"), 0.2, 0.4], ValueError, "cost must not contain NaN (inf marks a run without motion)"),
+    ([0.5, 0.1, 0.2], ValueError, "ff_grid and cost must be 1-D and of one length, got shapes (4,) and (3,)"),
+], ids=["digit strings", "None", "NaN", "shorter"])
+def test_choose_optimum_reads_no_strings_none_or_nan_as_costs(cost, error, message):
+    """Digit strings were once read as numbers and None as NaN, which argmin then picked."""
+    with pytest.raises(error) as info:
+        choose_optimum([0.0, 1.0, 2.0, 3.0], cost)
+    assert str(info.value) == message
+
+
+def test_choose_optimum_takes_an_infinite_cost_as_a_run_without_motion():
+    assert choose_optimum([0.0, 1.0, 2.0], [math.inf, 0.2, 0.1]) == (2.0, None)
 
 
 def test_zero_cost_band_refuses_a_complex_grid():
     assert zero_cost_band([0, 1, 2], [0.5, 0.0, 0.0]) == (1.0, 2.0)
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match="^ff_grid must be an array of real numbers"):
         zero_cost_band([0.0, 1.0 + 0.5j, 2.0], [0.5, 0.0, 0.0])
+    with pytest.raises(TypeError, match="^cost must be an array of real numbers"):
+        zero_cost_band([0.0, 1.0, 2.0], ["0", "0", "1"])
+
+
+def test_zero_cost_band_takes_nan_as_not_yet_computed():
+    """The lab's curve holds NaN where a point is not computed yet: not zero, not refused."""
+    assert zero_cost_band([0.0, 1.0, 2.0, 3.0], [math.nan, 0.0, 0.0, math.nan]) == (1.0, 2.0)
 
 
 # --- hosidf_cost -----------------------------------------------------------------------------

@@ -107,6 +107,25 @@ def hosidf_cost(analysis: HarmonicAnalysis, *, method: str = "paper",
     return float(cost) if np.ndim(cost) == 0 else cost
 
 
+def _cost_table(ff_grid, cost, *, allow_nan: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """``(ff_grid, cost)`` as two real 1-D float arrays of one length, checked by name.
+
+    The rule of :mod:`shaketable_lab._validate`: strings, complex or object values are a
+    ``TypeError``; a grid that is not finite, arrays of other shapes, or (unless
+    ``allow_nan``) a NaN cost are a ``ValueError``.  J may be inf (a run without motion).
+    """
+    ff = _validate.real_array("ff_grid", ff_grid)
+    J = _validate.real_array("cost", cost, finite=False)
+    if ff.ndim != 1 or J.shape != ff.shape:
+        raise _validate.ParameterError(
+            f"{{0}} and {{1}} must be 1-D and of one length, got shapes {ff.shape} and {J.shape}",
+            "ff_grid", "cost")
+    if not allow_nan and np.isnan(J).any():
+        raise _validate.ParameterError("{0} must not contain NaN (inf marks a run without motion)",
+                                       "cost")
+    return ff, J
+
+
 def zero_cost_band(ff_grid, cost) -> tuple[float, float] | None:
     """The widest contiguous run of grid points with J = 0, as ``(low, high)``, or ``None``.
 
@@ -129,8 +148,8 @@ def zero_cost_band(ff_grid, cost) -> tuple[float, float] | None:
     >>> zero_cost_band([0, 1, 2, 3, 4], [0.3, 0.0, 0.0, 0.2, 0.0])
     (1.0, 2.0)
     """
-    ff = np.asarray(ff_grid, dtype=float)
-    zero = np.asarray(cost) == 0.0
+    ff, cost = _cost_table(ff_grid, cost)
+    zero = cost == 0.0
     best, run_start, best_len = None, None, 0
     for j, z in enumerate(np.append(zero, False)):
         if z and run_start is None:

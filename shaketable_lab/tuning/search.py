@@ -29,7 +29,7 @@ import numpy as np
 from .. import _validate
 from ..hosidf import DEFAULT_FLOOR_RATIO, MIN_MOTION_RATIO, analyze_simulation
 from ..simulate import LoopSettings, simulate_batch
-from .costs import _check_method, hosidf_cost, zero_cost_band
+from .costs import _check_method, _cost_table, hosidf_cost, zero_cost_band
 
 __all__ = ["TuningResult", "tune_feedforward", "coarse_grid", "refinement_interval",
            "refinement_points", "choose_optimum", "batch_costs"]
@@ -217,11 +217,11 @@ def choose_optimum(ff_grid, cost) -> tuple[float, tuple[float, float] | None]:
     >>> choose_optimum([0.0, 1.0, 2.0, 3.0], [0.5, 0.1, 0.1, 0.4])
     (1.0, None)
     """
-    grid = np.asarray(ff_grid, dtype=float)
+    grid, cost = _cost_table(ff_grid, cost, allow_nan=False)
     band = zero_cost_band(grid, cost)
     if band is not None:
         return 0.5 * (band[0] + band[1]), band
-    return float(grid[int(np.argmin(np.asarray(cost, dtype=float)))]), None
+    return float(grid[int(np.argmin(cost))]), None
 
 
 def batch_costs(ff_gains, *, method: str = "paper", harmonics: int = 10, eta: float = 0.95,
