@@ -32,3 +32,25 @@ def test_write_block_refuses_a_missing_or_repeated_block_and_writes_nothing(tmp_
 def test_the_readme_has_each_block_the_scripts_write(name):
     text = (ROOT / "README.md").read_text()
     assert text.count(f"<!-- {name} -->\n") == 1 and text.count(f"\n<!-- /{name} -->") == 1
+
+
+def test_mutation_report_fresh_sample_leaves_out_the_first_sample_and_counts_survivors():
+    """The estimate for the other mutants: the second sample minus the first, nothing triaged."""
+    import mutation_report as mr
+
+    every = {f"shaketable_lab.m.x_f__mutmut_{i}": ("killed" if i % 4 else "survived")
+             for i in range(1, 101)}
+    every["shaketable_lab.m.x_f__mutmut_7"] = "not checked"
+    first = set(mr.sample(every, 30, 1))
+    chosen = [n for n in mr.sample(every, 40, 2) if n not in first]
+    equivalent = {chosen[0]: "reason"}
+    rest = chosen[1:]
+    killed = sum(every[n] == "killed" for n in rest)
+    unchecked = sum(every[n] == "not checked" for n in rest)
+    counted = len(rest) - unchecked
+    lo, hi = mr.wilson_interval(killed, counted)
+    line = mr.fresh_line(every, first, 40, 2, equivalent)
+    assert f"of 40, of which {len(chosen)} lie outside the first" in line
+    assert f"{killed} of {counted} killed ({100 * killed / counted:.1f} %" in line
+    assert f"95 % interval {100 * lo:.1f}–{100 * hi:.1f} %)" in line
+    assert line.endswith(f", {unchecked} not yet checked.") if unchecked else line.endswith(").")

@@ -29,10 +29,13 @@ KILLED = {"killed", "timeout"}
 GOAL = 0.90
 
 
-def results() -> dict:
-    """``{mutant name: status}`` from ``mutmut results --all true``."""
-    out = subprocess.run([str(Path(sys.executable).with_name("mutmut")), "results", "--all", "true"],
-                         cwd=ROOT, capture_output=True, text=True, check=True).stdout
+def results(saved: Path | None = None) -> dict:
+    """``{mutant name: status}`` from ``mutmut results --all true``, or from its saved output."""
+    if saved is not None:
+        out = Path(saved).read_text()
+    else:
+        out = subprocess.run([str(Path(sys.executable).with_name("mutmut")), "results", "--all",
+                              "true"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
     found = {}
     for line in out.splitlines():
         name, sep, status = line.strip().rpartition(": ")
@@ -113,19 +116,51 @@ def wilson_interval(killed: int, counted: int, z: float = 1.96) -> tuple[float, 
     return centre - half, centre + half
 
 
+def fresh_line(every: dict, first: set, n: int, seed: int, equivalent: dict) -> str:
+    """The score of a second sample outside the first one, which no test was written for.
+
+    Its survivors are not triaged, so every one counts against the score (none is taken as
+    equivalent unless already listed); mutants it has not checked yet are reported as such.
+    """
+    chosen = [name for name in sample(every, n, seed) if name not in first]
+    c = Counter("equivalent" if name in equivalent else every[name] for name in chosen)
+    unchecked = c["not checked"]
+    counted = len(chosen) - unchecked - c["equivalent"]
+    killed = sum(c[s] for s in KILLED)
+    lo, hi = wilson_interval(killed, counted)
+    return (f"Estimate for the mutants outside that sample: a second seeded sample (seed {seed}) "
+            f"of {n}, of which {len(chosen)} lie outside the first, checked after the triage "
+            f"without any triage of its own: {killed} of {counted} killed "
+            f"({100 * killed / counted if counted else float('nan'):.1f} %; 95 % interval "
+            f"{100 * lo:.1f}–{100 * hi:.1f} %)"
+            + (f", {unchecked} not yet checked." if unchecked else "."))
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--readme", action="store_true", help="write the table into README.md")
     parser.add_argument("--sample", type=int, default=0, metavar="N",
                         help="report on a seeded uniform sample of N mutants (0: all of them)")
     parser.add_argument("--seed", type=int, default=1, help="seed of the sample (default 1)")
+    parser.add_argument("--triaged", action="store_true",
+                        help="the sample's survivors have been triaged (killed by tests written "
+                             "for them, or judged equivalent): its score is then no estimate "
+                             "for the other mutants, and no interval is given")
+    parser.add_argument("--fresh", type=int, default=0, metavar="N",
+                        help="also report a second seeded sample of N mutants, left out of the "
+                             "triage: the estimate for the mutants outside the first sample")
+    parser.add_argument("--fresh-seed", type=int, default=2, help="its seed (default 2)")
+    parser.add_argument("--results", type=Path, metavar="FILE",
+                        help="read the first sample's statuses from saved `mutmut results --all "
+                             "true` output (the fresh sample always reads the live results)")
     parser.add_argument("--names", action="store_true",
                         help="print the sample's mutant names (for `mutmut run`) and stop")
     a = parser.parse_args(argv)
-    found, equivalent = results(), equivalents()
+    found, equivalent = results(a.results), equivalents()
     if a.names:  # the sample's names, or every name without --sample
         print("\n".join(sample(found, a.sample, a.seed) if a.sample else sorted(found)))
         return 0
+    every = found
     if a.sample:
         chosen = sample(found, a.sample, a.seed)
         total = len(found)
@@ -135,9 +170,18 @@ def main(argv=None) -> int:
         c = Counter("equivalent" if name in equivalent else st for name, st in found.items())
         killed = sum(c[s] for s in KILLED)
         lo, hi = wilson_interval(killed, sum(c.values()) - c["equivalent"] - c["not checked"])
-        text = (f"A seeded uniform sample (seed {a.seed}) of {len(found)} of the {total} mutants; "
-                f"95 % interval of the score over all of them: {100 * lo:.1f}–{100 * hi:.1f} %.\n\n"
-                + text)
+        if a.triaged:
+            text = (f"A seeded uniform sample (seed {a.seed}) of {len(found)} of the {total} "
+                    "mutants, whose survivors were then each killed by a test written for it or "
+                    "judged equivalent: its score says what the triage left, not what the other "
+                    "mutants would give.\n\n" + text)
+        else:
+            text = (f"A seeded uniform sample (seed {a.seed}) of {len(found)} of the {total} "
+                    f"mutants; 95 % interval of the score over all of them: "
+                    f"{100 * lo:.1f}–{100 * hi:.1f} %.\n\n" + text)
+    if a.fresh:
+        live = results() if a.results else every
+        text += "\n\n" + fresh_line(live, set(found), a.fresh, a.fresh_seed, equivalent)
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from run import machine  # one description of the machine for every measured table
 
