@@ -116,6 +116,17 @@ def wilson_interval(killed: int, counted: int, z: float = 1.96) -> tuple[float, 
     return centre - half, centre + half
 
 
+def fresh_estimate(every: dict, first: set, n: int, seed: int, equivalent: dict) -> tuple:
+    """``(line, score, low, high)`` of :func:`fresh_line`."""
+    chosen = [name for name in sample(every, n, seed) if name not in first]
+    c = Counter("equivalent" if name in equivalent else every[name] for name in chosen)
+    counted = len(chosen) - c["not checked"] - c["equivalent"]
+    killed = sum(c[s] for s in KILLED)
+    lo, hi = wilson_interval(killed, counted)
+    return (fresh_line(every, first, n, seed, equivalent),
+            killed / counted if counted else float("nan"), lo, hi)
+
+
 def fresh_line(every: dict, first: set, n: int, seed: int, equivalent: dict) -> str:
     """The score of a second sample outside the first one, which no test was written for.
 
@@ -181,13 +192,19 @@ def main(argv=None) -> int:
                     f"{100 * lo:.1f}–{100 * hi:.1f} %.\n\n" + text)
     if a.fresh:
         live = results() if a.results else every
-        text += "\n\n" + fresh_line(live, set(found), a.fresh, a.fresh_seed, equivalent)
+        line, est, lo, hi = fresh_estimate(live, set(found), a.fresh, a.fresh_seed, equivalent)
+        text += "\n\n" + line
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from run import machine  # one description of the machine for every measured table
 
+    if a.fresh:  # the goal is judged on the estimate for all mutants, not on the triaged sample
+        verdict = ("met, with the whole 95 % interval above it" if lo >= GOAL else
+                   "met by the estimate; its 95 % interval reaches below" if est >= GOAL else
+                   "NOT met by the estimate")
+    else:
+        verdict = "met" if score >= GOAL else "NOT met"
     block = (f"{text}\n\nMeasured {datetime.date.today().isoformat()} on {machine()}; goal "
-             f"≥ {100 * GOAL:.0f} % of the non-equivalent mutants killed "
-             f"({'met' if score >= GOAL else 'NOT met'}).")
+             f"≥ {100 * GOAL:.0f} % of the non-equivalent mutants killed ({verdict}).")
     print(block)
     if a.readme:
         from readme_block import write_block
