@@ -28,6 +28,7 @@ import re
 
 import numpy as np
 import pytest
+from fs_support import assert_one_hidden_probe_removed, unlinks_seen
 
 from shaketable_lab import cli
 from shaketable_lab.cli import _real_table_lines, main
@@ -280,24 +281,13 @@ def test_reproduce_empty_out_refused(here):
             "shaketable-lab: error: --out needs a folder name, got an empty one\n")
 
 
-def test_the_out_write_probe_is_a_hidden_tmp_probe_file(tmp_path, monkeypatch):
-    """The probe left by a run killed mid-check would be a hidden ``.tmp-*.probe``, nothing else."""
-    seen = []
-    real_unlink = os.unlink
-
-    def spy(path, *args, **kw):
-        seen.append((os.path.dirname(path), sorted(os.listdir(os.path.dirname(path)))))
-        return real_unlink(path, *args, **kw)
-
-    monkeypatch.setattr(os, "unlink", spy)
+def test_the_out_write_probe_is_a_hidden_tmp_probe_file(tmp_path):
+    """The probe left by a run killed mid-check would be a hidden ``.tmp-*.probe``, nothing else:
+    made in the nearest existing folder and removed again, nothing created."""
     target = str(tmp_path / "new" / "sub")
-    assert cli._checked_folder(target) == target
-    monkeypatch.setattr(os, "unlink", real_unlink)
-    assert len(seen) == 1
-    folder, names = seen[0]
-    assert folder == str(tmp_path)  # the nearest existing folder
-    assert len(names) == 1 and re.fullmatch(r"\.tmp-[^/]+\.probe", names[0]), names
-    assert os.listdir(tmp_path) == []  # removed again; nothing created
+    with unlinks_seen() as seen:
+        assert cli._checked_folder(target) == target
+    assert_one_hidden_probe_removed(seen, tmp_path)
 
 
 # --- experiment ---------------------------------------------------------------------------------

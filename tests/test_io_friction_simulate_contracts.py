@@ -47,10 +47,10 @@ import os
 import re
 import socket
 import stat
-from contextlib import contextmanager
 
 import numpy as np
 import pytest
+from fs_support import assert_one_hidden_probe_removed, umask, unlinks_seen
 
 import shaketable_lab.io as sio
 
@@ -121,23 +121,11 @@ def test_check_output_path_too_long_a_name_is_measured(tmp_path):
                                f"this file system allows {name_max}")
 
 
-def test_check_output_path_probe_is_a_hidden_tmp_file(tmp_path, monkeypatch):
+def test_check_output_path_probe_is_a_hidden_tmp_file(tmp_path):
     """The write probe (left behind only by a run killed mid-check) is a hidden ``.tmp-*.probe``."""
-    seen = []
-    real_unlink = os.unlink
-
-    def spy(path, *args, **kw):
-        seen.append((os.path.dirname(path), sorted(os.listdir(os.path.dirname(path)))))
-        return real_unlink(path, *args, **kw)
-
-    monkeypatch.setattr(os, "unlink", spy)
-    assert check_output_path(tmp_path / "run.csv") == tmp_path / "run.csv"
-    monkeypatch.setattr(os, "unlink", real_unlink)
-    assert len(seen) == 1
-    folder, names = seen[0]
-    assert folder == str(tmp_path)
-    assert len(names) == 1 and re.fullmatch(r"\.tmp-[^/]+\.probe", names[0]), names
-    assert os.listdir(tmp_path) == []
+    with unlinks_seen() as seen:
+        assert check_output_path(tmp_path / "run.csv") == tmp_path / "run.csv"
+    assert_one_hidden_probe_removed(seen, tmp_path)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -163,15 +151,6 @@ def test_root_keeps_the_owner_and_group_of_an_existing_file(tmp_path, uid, gid):
 # io.write_record without /proc
 
 
-@contextmanager
-def _umask(mask):
-    old = os.umask(mask)
-    try:
-        yield
-    finally:
-        os.umask(old)
-
-
 def _proc_umask():
     """The umask from /proc/self/status (None where there is none), read without setting it."""
     try:
@@ -194,7 +173,7 @@ def test_write_record_without_proc_still_gives_0666_less_the_umask(tmp_path, mon
         return builtins.open(file, *args, **kwargs)
 
     path = tmp_path / "new.csv"
-    with _umask(mask):
+    with umask(mask):
         monkeypatch.setattr(sio, "open", no_proc, raising=False)
         write_record(path, {"t": np.arange(3.0)})
         monkeypatch.undo()

@@ -31,6 +31,7 @@ from contextlib import contextmanager
 
 import numpy as np
 import pytest
+from fs_support import umask
 
 import shaketable_lab.io as sio
 from shaketable_lab import PAPER_GAINS, NoFriction, simulate
@@ -130,19 +131,10 @@ def test_the_data_go_to_a_hidden_csv_beside_the_target(tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.csv"]
 
 
-@contextmanager
-def _umask(mask):
-    old = os.umask(mask)
-    try:
-        yield
-    finally:
-        os.umask(old)
-
-
 @pytest.mark.parametrize("mask, mode", [(0o022, 0o644), (0o027, 0o640), (0o077, 0o600)])
 def test_a_new_file_gets_0666_less_the_umask(tmp_path, mask, mode):
     path = tmp_path / "new.csv"
-    with _umask(mask):
+    with umask(mask):
         write_record(path, {"t": np.arange(3.0)})
     assert stat.S_IMODE(os.stat(path).st_mode) == mode
 
@@ -158,7 +150,7 @@ def test_the_umask_is_read_without_being_set(tmp_path, monkeypatch):
         pytest.skip("no /proc/self/status with a Umask line here")
     calls = []
     real_umask = os.umask
-    with _umask(0o027):
+    with umask(0o027):
         monkeypatch.setattr(os, "umask", lambda m: calls.append(m) or real_umask(m))
         write_record(tmp_path / "new.csv", {"t": np.arange(3.0)})
         monkeypatch.undo()
