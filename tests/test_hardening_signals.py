@@ -117,8 +117,8 @@ def test_the_package_and_the_entry_point_import_nothing_before_the_handler():
 
 
 def test_the_command_line_module_imports_nothing_heavy():
-    # the console script (shaketable_lab.cli:main) installs its handling in main(): the module
-    # itself must load quickly, without numba or scipy
+    # cli.main installs the handling once __main__:_entry has called it: the module itself must
+    # load quickly, without numba or scipy
     code = ("import sys; import shaketable_lab.cli; "
             "print(sorted(m for m in ('numba', 'scipy', 'matplotlib') if m in sys.modules))")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
