@@ -242,6 +242,23 @@ def test_epoch_stamps(tmp_path):
     assert code == 0, err
 
 
+def test_long_epoch_record_at_10_khz_is_uniform(tmp_path):
+    """40,000 stamps near 1.7e9 s at 10 kHz: a parsed stamp is off by up to half a float
+    spacing (1.2e-7 s, 0.12 % of the period), so the median step is off by up to 0.24 % and a
+    grid built from it alone drifts by whole periods within the record (it was refused as
+    non-uniform at line 26769).  The stamps are uniform to within that round-off."""
+    fs, n = 10_000.0, 40_000
+    t = np.arange(n) / fs
+    r = 0.1 * np.cos(2 * np.pi * F0 * t)
+    path = write_text(tmp_path / "m.csv", "time,r,y", zip(1.7e9 + t, r, r), fmt="%.17g")
+    rec = read_measurement(path)
+    assert rec.fs_hz == pytest.approx(fs, rel=1e-9)
+    spacing = np.spacing(1.7e9 + t[-1])
+    assert rec.jitter <= spacing / (1 / fs)  # at most one float spacing, in sample periods
+    np.testing.assert_allclose(rec.t_s, t, rtol=0, atol=spacing)  # the stamps carry no more
+    np.testing.assert_array_equal(rec.column("r"), r)
+
+
 def test_least_squares_equals_dft_on_whole_periods_and_runs_otherwise(tmp_path):
     from shaketable_lab.hosidf import cut_periods, single_sided_spectra
 

@@ -78,8 +78,18 @@ def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
     else:
         orig_index = None
     del dt, dup
-    n = np.rint(rel / step)
     offset = 0.0
+    # The median step is a difference of two parsed stamps, so it is off by up to one float
+    # spacing at |t| (2.4e-7 s at epoch times near 1.7e9 s): over many samples the grid it
+    # gives drifts by whole periods.  Fit it first on prefixes short enough for that error to
+    # stay below a quarter period, each four times the last, until the whole record is reached.
+    eps = float(np.spacing(max(abs(t0), abs(t0 + float(rel[-1]))))) / step
+    m = max(16, int(0.25 / eps)) if eps > 0 else rel.size
+    while m < rel.size:
+        head = rel[:m]
+        step, offset = _line_fit(np.rint((head - offset) / step), head)
+        m *= 4
+    n = np.rint((rel - offset) / step)
     for _ in range(2):  # least-squares grid: rel = offset + n * step
         step, offset = _line_fit(n, rel)
         np.subtract(rel, offset, out=n)
