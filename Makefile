@@ -33,8 +33,8 @@ axe: $(AXE)
 $(FRAMES): $(shell find shaketable_lab -name "*.py") tools/build_static_lab.py | $(STAMP)
 	$(BIN)/python tools/build_static_lab.py
 
-# The execution cache is keyed on the notebooks only: a change to the library
-# must re-run them, so it clears the cache.
+# Sphinx re-reads only the notebooks that changed: a change to the library
+# must re-run them all, so it clears the doctrees (and any old execution cache).
 $(LIBSTAMP): $(shell find shaketable_lab -name "*.py")
 	rm -rf _build/.jupyter_cache _build/.doctrees _build/jupyter_execute
 	mkdir -p _build && touch $(LIBSTAMP)

@@ -19,9 +19,10 @@ exclude_patterns:
   - .pytest_cache
   - "*.egg-info"
 
+# inline: MyST-NB evaluates the {eval} roles through which the text quotes its numbers (the
+# same role jupyterlab-myst renders in JupyterLab); it has no execution cache (ARCHITECTURE.md).
 execute:
-  execute_notebooks: cache
-  cache: _build/.jupyter_cache
+  execute_notebooks: inline
   timeout: 600
   allow_errors: false
   run_in_temp: false
@@ -67,6 +68,10 @@ sphinx:
     book_html: tools/
   config:
     nb_execution_raise_on_error: true
+    # The {eval} expressions the chapters write: a quoted number (num.name) or a citation
+    # (cite.t("key") / cite.p("key", ...)); anything else is refused by the build.
+    nb_eval_name_regex: '^(num\.[A-Za-z_][A-Za-z0-9_]*|cite\.[tp]\(("[A-Za-z0-9_-]+"(, )?)+\))$'
+
     nb_execution_show_tb: true
     nb_render_markdown_format: myst  # Markdown outputs (tables) rendered as MyST
     nitpicky: true

@@ -105,7 +105,7 @@ def test_six_or_more_exercises_with_solutions_most_of_them_checkable(path):
     checkable = {e.label for e in exercises(chapter)}
     assert len(checkable & set(labels)) > len(labels) // 2, (checkable, labels)
     code = "".join("".join(c["source"]) for c in _cells(path) if c["cell_type"] == "code")
-    assert f"glue_answers({chapter})" in code
+    assert f"reference_answers({chapter})" in code  # the worked solutions quote the references
     for lbl in checkable:
         assert f'check("{lbl[3:].replace("-", ".")}"' in code, f"no check cell for {lbl}"
 

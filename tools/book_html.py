@@ -41,6 +41,7 @@ import base64
 import html
 import re
 import struct
+import os
 import sys
 from pathlib import Path
 
@@ -353,6 +354,9 @@ def _fix_built_book(app, exc):
 
 
 def setup(app):
+    # The chapters' kernels inherit this: shaketable_lab.course.cite then answers with the
+    # sphinxcontrib-bibtex role (a linked citation) instead of JupyterLab's plain author-year text.
+    os.environ["SHAKETABLE_LAB_BOOK_BUILD"] = "1"
     app.setup_extension("sphinx-mathjax-offline")
     app.connect("config-inited", _configure_mathjax)
     app.connect("build-finished", _fix_built_book, priority=900)

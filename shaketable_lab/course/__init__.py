@@ -7,8 +7,9 @@ drift apart:
 
 * :func:`check` — in JupyterLab the student passes an answer and is told
   right or wrong, and why, without being shown the reference;
-* :func:`glue_answers` — in the HTML book the worked solution's numbers are
-  glued from the reference (``{glue:text}`ex-4-3:.2f```);
+* the worked solutions — a hidden cell of the chapter reads the references
+  through the private ``course._solutions.reference_answers`` and the text
+  quotes them with MyST's ``{eval}`` role (shown in JupyterLab and in the HTML);
 * ``tests/test_course.py`` — every reference passes its own check, and a
   perturbed one fails it.
 
@@ -31,8 +32,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["Exercise", "CheckResult", "exercise", "exercises", "answer", "check",
-           "glue_answers", "CHAPTERS"]
+__all__ = ["Exercise", "CheckResult", "exercise", "exercises", "check", "cite", "CHAPTERS"]
 
 CHAPTERS = (*range(1, 11), 12, 13, 14)
 """Chapters whose exercises are registered here (the lab, chapter 11, has none)."""
@@ -64,9 +64,14 @@ class Exercise:
     rtol, atol : float
         Tolerances of a number or array answer.
     hint : str
-        Said when the answer is wrong.
+        Said when the answer is wrong: an idea to follow, not the call that computes it.
     choices : tuple of str
         The allowed answers of a ``"choice"`` exercise.
+    slips : tuple of (str, callable)
+        Answers a student reaches by a known wrong route (the continuous loop where the
+        sampled one is asked, the amplitude where the peak-to-peak is asked): each is a
+        message and a function computing that wrong answer.  :func:`check` names the slip
+        when an answer matches one.
     """
 
     id: str
@@ -78,6 +83,7 @@ class Exercise:
     atol: float = 0.0
     hint: str = ""
     choices: tuple = ()
+    slips: tuple = field(default=(), repr=False)
 
     @property
     def label(self) -> str:
@@ -91,7 +97,7 @@ class Exercise:
 
 
 def exercise(id: str, *, title: str, kind: str = "number", unit: str = "", rtol: float = 0.02,
-             atol: float = 0.0, hint: str = "", choices=()):
+             atol: float = 0.0, hint: str = "", choices=(), slips=None):
     """Decorator registering ``compute`` as the reference answer of exercise ``id``.
 
     Parameters
@@ -100,6 +106,8 @@ def exercise(id: str, *, title: str, kind: str = "number", unit: str = "", rtol:
         ``"chapter.number"``.
     title, kind, unit, rtol, atol, hint, choices
         As the attributes of :class:`Exercise`.
+    slips : dict of str to callable, optional
+        Known wrong routes: message → function computing the answer that route gives.
     """
     if kind not in KINDS:
         raise ValueError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}")
@@ -112,7 +120,8 @@ def exercise(id: str, *, title: str, kind: str = "number", unit: str = "", rtol:
         if id in _REGISTRY:
             raise ValueError(f"exercise {id} is registered twice")
         _REGISTRY[id] = Exercise(id, title, compute, kind, unit, float(rtol), float(atol), hint,
-                                 tuple(str(c).lower() for c in choices))
+                                 tuple(str(c).lower() for c in choices),
+                                 tuple((slips or {}).items()))
         return compute
 
     return register
@@ -153,8 +162,11 @@ def exercises(chapter: int | None = None) -> list[Exercise]:
     return sorted(found, key=lambda e: tuple(int(p) for p in e.id.split(".")))
 
 
-def answer(exercise_id: str):
+def _answer(exercise_id: str):
     """The reference answer of an exercise (computed once, then cached).
+
+    Private: the book's hidden solution cells and the tests read it; a student's
+    route to an answer is :func:`check`.
 
     Parameters
     ----------
@@ -203,17 +215,51 @@ def _as_float(value):
     return out if math.isfinite(out) else None
 
 
+# Factors a right computation is often off by, with what they usually mean.  A number that
+# matches the reference times one of them (within the tolerance) is that slip.
+_FACTOR_SLIPS = (
+    (2 * math.pi, "a factor 2π: hertz and radians per second mixed up (ω = 2π·f)?"),
+    (180 / math.pi, "a factor 180/π: degrees and radians mixed up?"),
+    (1e3, "a factor 1000: check the unit"),
+    (1e6, "a factor 10⁶: check the unit"),
+    (100.0, "a factor 100: a percentage and a fraction mixed up?"),
+)
+
+
+def _close(v: float, target: float, ex: Exercise) -> bool:
+    return abs(v - target) <= ex.atol + ex.rtol * abs(target)
+
+
+def _number_slip(ex: Exercise, v: float, ref: float) -> str | None:
+    """Name the slip that turns the reference into ``v``, or None: a plain miss."""
+    if ref != 0 and _close(v, -ref, ex):
+        return "the sign is wrong"
+    for factor, what in _FACTOR_SLIPS:
+        for scaled, sign in ((ref * factor, 1), (ref / factor, 1), (-ref * factor, -1), (-ref / factor, -1)):
+            # relative only: an absolute tolerance would call a near-zero miss a slip
+            if ref != 0 and abs(v - scaled) <= max(ex.rtol, 0.005) * abs(scaled):
+                return what + ("; and the sign is wrong" if sign < 0 else "")
+    return None
+
+
 def _verdict(ex: Exercise, value, ref) -> tuple[bool, str]:
+    """(right?, why not) — never the direction of a plain miss, never a count of what is missing."""
     unit = f" {ex.unit}" if ex.unit else ""
     if ex.kind == "number":
         v = _as_float(value)
         if v is None:
             return False, f"expected one finite number{(' in' + unit) if unit else ''}, got {value!r}"
-        tol = ex.atol + ex.rtol * abs(float(ref))
-        if abs(v - float(ref)) <= tol:
+        if _close(v, float(ref), ex):
             return True, ""
-        side = "too high" if v > float(ref) else "too low"
-        return False, f"{v:.4g}{unit} is {side}"
+        for message, wrong_route in ex.slips:
+            alt = _as_float(wrong_route())
+            if alt is not None and _close(v, alt, ex):
+                return False, f"{v:.4g}{unit} is the answer of another question: {message}"
+        slip = _number_slip(ex, v, float(ref))
+        if slip:
+            return False, f"{v:.4g}{unit} is off by {slip}" if slip.startswith("a factor") \
+                else f"{v:.4g}{unit}: {slip}"
+        return False, f"{v:.4g}{unit} is not it (the check accepts {100 * ex.rtol:g} % either side)"
     if ex.kind == "array":
         try:
             a = np.asarray(value, dtype=float)
@@ -225,22 +271,18 @@ def _verdict(ex: Exercise, value, ref) -> tuple[bool, str]:
         close = np.isclose(a, ref_a, rtol=ex.rtol, atol=ex.atol)
         if np.all(close):
             return True, ""
+        for factor, what in ((-1.0, "the sign is wrong"),) + tuple(
+                (f, w) for f, w in _FACTOR_SLIPS) + tuple((1 / f, w) for f, w in _FACTOR_SLIPS):
+            if np.all(np.isclose(a, ref_a * factor, rtol=ex.rtol, atol=ex.atol)) and np.any(ref_a != 0):
+                return False, f"every entry is off by {what}" if what.startswith("a factor") else what
         bad = [str(i) for i in np.nonzero(~close.ravel())[0][:5]]
-        return False, f"entries at positions {', '.join(bad)} are off"
+        return False, f"entries at positions {', '.join(bad)} are not right"
     if ex.kind == "set":
         try:
             got = {int(v) for v in value}
         except (TypeError, ValueError):
             return False, f"expected a set of whole numbers, got {value!r}"
-        want = set(ref)
-        if got == want:
-            return True, ""
-        parts = []
-        if got - want:
-            parts.append(f"{len(got - want)} of yours should not be there")
-        if want - got:
-            parts.append(f"{len(want - got)} missing")
-        return False, "; ".join(parts)
+        return got == set(ref), "that is not the set"
     if ex.kind == "choice":
         if not isinstance(value, str) or value.strip().lower() not in ex.choices:
             return False, f"answer one of {', '.join(repr(c) for c in ex.choices)}"
@@ -248,10 +290,13 @@ def _verdict(ex: Exercise, value, ref) -> tuple[bool, str]:
     # bool
     if not isinstance(value, (bool, np.bool_)):
         return False, f"answer True or False, got {value!r}"
-    return bool(value) == bool(ref), "the other way round"
+    return bool(value) == bool(ref), "that is not it"
 
 
-def check(exercise_id: str, value) -> CheckResult:
+_MISSING = object()
+
+
+def check(exercise_id: str, value=_MISSING) -> CheckResult:
     """Check an answer to an exercise; says right or wrong and why, not the answer.
 
     Parameters
@@ -267,47 +312,22 @@ def check(exercise_id: str, value) -> CheckResult:
         True when right; displays its message in a notebook.
     """
     ex = _get(exercise_id)
+    if value is _MISSING:
+        return CheckResult(ex.id, False, f"Exercise {ex.id}: give your answer after the id, "
+                           f"check(\"{ex.id}\", your_answer)"
+                           + (f", in {ex.unit}" if ex.unit else "") + ".")
     if value is Ellipsis:
         return CheckResult(ex.id, False, f"… Exercise {ex.id}: replace the ... with your answer"
                            + (f" (in {ex.unit})" if ex.unit else "") + ", then run the cell.")
-    ok, why = _verdict(ex, value, answer(exercise_id))
+    ok, why = _verdict(ex, value, _answer(exercise_id))
     if ok:
         tol = ""
         if ex.kind in ("number", "array") and ex.rtol:
             tol = f" (within {100 * ex.rtol:g} %)"
         return CheckResult(ex.id, True, f"✓ Exercise {ex.id}: right{tol}.")
     hint = f" Hint: {ex.hint}" if ex.hint else ""
-    return CheckResult(ex.id, False, f"✗ Exercise {ex.id}: not yet — {why}.{hint}")
+    end = "" if why.endswith("?") else "."
+    return CheckResult(ex.id, False, f"✗ Exercise {ex.id}: not yet — {why}{end}{hint}")
 
 
-def glue_answers(chapter: int) -> list[str]:
-    """Glue every reference answer of ``chapter`` for the book's worked solutions.
-
-    Each answer is glued (myst-nb, not displayed) under its label, e.g.
-    ``ex-4-3``; a solution writes ``{glue:text}`ex-4-3:.2f```.  Sets are glued
-    as sorted comma-separated text, arrays as lists.
-
-    Parameters
-    ----------
-    chapter : int
-        Chapter number.
-
-    Returns
-    -------
-    list of str
-        The glued names.
-    """
-    from myst_nb import glue
-
-    names = []
-    for ex in exercises(chapter):
-        ref = answer(ex.id)
-        if ex.kind == "set":
-            ref = ", ".join(str(k) for k in sorted(ref))
-        elif ex.kind == "array":
-            ref = np.asarray(ref).tolist()
-        elif ex.kind == "number":
-            ref = float(ref)
-        glue(ex.label, ref, display=False)
-        names.append(ex.label)
-    return names
+from .citations import cite  # noqa: E402  (light: pybtex is imported on first use)

@@ -4,7 +4,7 @@ The studies put one effect of a real table at a time into the paper's loop
 (:data:`~shaketable_lab.tables.SHAKE_TABLE_II`: its encoder, its 15 A
 amplifier, a computation delay, LuGre friction) and report what each does to
 the harmonics, to the HOSIDF cost J (Eq. 7) and to the tuned FF*.  Each is
-cached, so the chapter, its hidden check and :func:`~shaketable_lab.course.glue_answers`
+cached, so the chapter, its hidden check and the worked solutions
 share one computation.  The mystery-table lab (:func:`bracket_search`,
 :func:`hidden_optimum`) is the worked solution of exercise 13.9.
 

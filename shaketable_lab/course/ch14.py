@@ -3,7 +3,7 @@
 Every record comes from :class:`~shaketable_lab.mystery.MysteryTable` (the
 seed of chapter 13), is written to a temporary folder as a real export would
 be, and is read back with :func:`~shaketable_lab.measurements.read_measurement`,
-so the chapter, its hidden check and :func:`~shaketable_lab.course.glue_answers`
+so the chapter, its hidden check and the worked solutions
 share one computation (each study is cached).
 """
 
