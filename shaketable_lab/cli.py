@@ -17,6 +17,7 @@ import sys
 import threading
 import time
 import warnings
+from pathlib import Path
 
 __all__ = ["main", "build_parser"]
 
@@ -239,6 +240,19 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write the run as CSV with header t,command,drive,x,y,i,acceleration "
                         "('-': to standard output)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+
+    p = sub.add_parser("course", help="for instructors: hand a chapter out and grade it "
+                                      "(nbgrader's format)")
+    csub = p.add_subparsers(dest="course_command", required=True, parser_class=_Parser)
+    q = csub.add_parser("release", help="write the student release of a chapter into an nbgrader "
+                                        "course folder (source/chNN, release/chNN)")
+    q.add_argument("chapter", type=int, metavar="CHAPTER", help="chapter number (1-10, 12-14)")
+    q.add_argument("--course-dir", required=True, metavar="DIR", help="the nbgrader course folder")
+    q = csub.add_parser("grade", help="autograde submitted/<student>/chNN/chNN.ipynb: points per "
+                                      "student and exercise")
+    q.add_argument("chapter", type=int, metavar="CHAPTER", help="chapter number (1-10, 12-14)")
+    q.add_argument("--course-dir", required=True, metavar="DIR", help="the nbgrader course folder")
+    q.add_argument("--csv", metavar="FILE", help="also write the table as CSV")
 
     p = sub.add_parser("experiment", help="run a mystery table (practice): a record t,r,y,i "
                                           "as a real table gives")
@@ -810,6 +824,41 @@ def _silence(stream):
     os.close(null)
 
 
+def _cmd_course(a, out):
+    from .course import CHAPTERS, kit
+    from .io import check_output_path
+
+    if a.chapter not in CHAPTERS:
+        raise UsageError(f"CHAPTER must be one of {', '.join(map(str, CHAPTERS))} (the chapters "
+                         f"with exercises), got {a.chapter}")
+    course = Path(a.course_dir)
+    if course.exists() and not course.is_dir():
+        raise UsageError(f"--course-dir {a.course_dir!r} exists and is not a folder")
+    try:
+        _course_step(a, out, kit, course, check_output_path)
+    except RuntimeError as exc:  # nbgrader refused: its first line says why
+        raise UsageError(str(exc).strip().splitlines()[0]) from None
+
+
+def _course_step(a, out, kit, course, check_output_path):
+    if a.course_command == "release":
+        path = kit.release(a.chapter, course)
+        out.write(f"student release of chapter {a.chapter}: {path}\n"
+                  f"nbgrader source (with the solutions): {course / 'source' / kit.assignment_name(a.chapter)}\n")
+        return
+    if a.csv is not None:
+        check_output_path(a.csv, name="--csv")
+    rows = kit.grade(a.chapter, course)
+    ids = [k for k in rows[0] if k not in ("student", "total", "max")]
+    width = max(7, *(len(r["student"]) for r in rows))
+    out.write("student".ljust(width) + "".join(f"{i:>7}" for i in ids) + f"{'total':>8}{'max':>6}\n")
+    for r in rows:
+        out.write(r["student"].ljust(width) + "".join(f"{r[i]:>7g}" for i in ids)
+                  + f"{r['total']:>8g}{r['max']:>6g}\n")
+    if a.csv is not None:
+        kit.write_grades_csv(rows, a.csv)
+
+
 def _run(a, out, err):
     if a.command == "simulate":
         _cmd_simulate(a, out, err)
@@ -823,6 +872,8 @@ def _run(a, out, err):
         _cmd_experiment(a, out, err)
     elif a.command == "replay":
         _cmd_replay(a, out, err)
+    elif a.command == "course":
+        _cmd_course(a, out)
     else:
         _cmd_reproduce(a, out)
 

@@ -17,7 +17,10 @@ from pathlib import Path
 import pytest
 
 from browser_support import launched_browser
-from jupyterlab_support import open_notebook, run_all_cells, running_jupyterlab, wait_until_idle
+import json as _json
+import urllib.request
+
+from jupyterlab_support import run_all_cells, running_jupyterlab, wait_until_idle
 
 ROOT = Path(__file__).resolve().parent.parent
 CHAPTERS = sorted(p.name for p in (ROOT / "book").glob("[01][0-9]_*.ipynb"))
@@ -39,9 +42,26 @@ def lab(tmp_path_factory):
         yield base, token, browser
 
 
+def _open_in_own_workspace(page, base, token, name):
+    """Open ``name`` alone, in a workspace of its own (a shared one would reopen earlier chapters)."""
+    workspace = name.split("_")[0]
+    page.goto(f"{base}/lab/workspaces/ch{workspace}/tree/{name}?reset&token={token}")
+    page.wait_for_selector(".jp-NotebookPanel", timeout=90_000)
+    page.wait_for_selector(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-Notebook-ExecutionIndicator[data-status='idle']",
+                           timeout=90_000)
+
+
+def _shut_down_kernels(base, token):
+    """Stop every session, so that one chapter's kernel does not run beside the next."""
+    with urllib.request.urlopen(f"{base}/api/sessions?token={token}", timeout=10) as r:
+        sessions = _json.load(r)
+    for session in sessions:
+        req = urllib.request.Request(f"{base}/api/sessions/{session['id']}?token={token}", method="DELETE")
+        urllib.request.urlopen(req, timeout=30).close()
+
+
 def _markdown_text(page):
-    return "\n".join(page.locator(".jp-MarkdownCell .jp-RenderedMarkdown, .jp-MarkdownCell .myst")
-                     .all_inner_texts())
+    return "\n".join(page.locator(".jp-MarkdownCell").all_inner_texts())
 
 
 @pytest.mark.parametrize("name", CHAPTERS)
@@ -49,11 +69,14 @@ def test_chapter_shows_numbers_not_markup_after_run_all(lab, name):
     base, token, browser = lab
     page = browser.new_page(viewport={"width": 1300, "height": 1000})
     try:
-        open_notebook(page, base, token, name)
+        _open_in_own_workspace(page, base, token, name)
         page.locator(".jp-MarkdownCell").first.wait_for(timeout=60_000)
-        before = _markdown_text(page)
         if "{eval}" in (ROOT / "book" / name).read_text():
-            assert "Run All Cells" in before, f"{name}: no notice that the numbers come with the run"
+            try:
+                page.wait_for_function("() => Array.from(document.querySelectorAll('.jp-MarkdownCell'))"
+                                       ".some(c => c.innerText.includes('Run All Cells'))", timeout=30_000)
+            except Exception:
+                raise AssertionError(f"{name}: no notice that the numbers come with the run") from None
         run_all_cells(page)
         wait_until_idle(page, timeout_ms=900_000)
         try:
@@ -72,3 +95,4 @@ def test_chapter_shows_numbers_not_markup_after_run_all(lab, name):
             assert re.search(rf"\b{chapter}\.\d+\b", t.split("\n")[0]), f"{name}: exercise title without its id: {t[:80]}"
     finally:
         page.close()
+        _shut_down_kernels(base, token)
