@@ -38,6 +38,9 @@ CHAPTERS = (*range(1, 11), 12, 13, 14)
 """Chapters whose exercises are registered here (the lab, chapter 11, has none)."""
 
 KINDS = ("number", "array", "set", "choice", "bool")
+TIERS = ("understand", "implement", "design")
+"""What an exercise asks: a number from a formula; an algorithm written once; a choice made
+against a specification (a filter for a noise spec, a sample rate for a margin, …)."""
 
 _REGISTRY: dict[str, "Exercise"] = {}
 _CACHE: dict[str, object] = {}
@@ -67,6 +70,9 @@ class Exercise:
         Said when the answer is wrong: an idea to follow, not the call that computes it.
     choices : tuple of str
         The allowed answers of a ``"choice"`` exercise.
+    tier : str
+        One of :data:`TIERS`; the chapter's title of the exercise says it too
+        (``4.1 · Understand · …``).
     slips : tuple of (str, callable)
         Answers a student reaches by a known wrong route (the continuous loop where the
         sampled one is asked, the amplitude where the peak-to-peak is asked): each is a
@@ -84,6 +90,7 @@ class Exercise:
     hint: str = ""
     choices: tuple = ()
     slips: tuple = field(default=(), repr=False)
+    tier: str = "understand"
 
     @property
     def label(self) -> str:
@@ -97,7 +104,7 @@ class Exercise:
 
 
 def exercise(id: str, *, title: str, kind: str = "number", unit: str = "", rtol: float = 0.02,
-             atol: float = 0.0, hint: str = "", choices=(), slips=None):
+             atol: float = 0.0, hint: str = "", choices=(), slips=None, tier: str = "understand"):
     """Decorator registering ``compute`` as the reference answer of exercise ``id``.
 
     Parameters
@@ -111,6 +118,8 @@ def exercise(id: str, *, title: str, kind: str = "number", unit: str = "", rtol:
     """
     if kind not in KINDS:
         raise ValueError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}")
+    if tier not in TIERS:
+        raise ValueError(f"tier must be one of {', '.join(TIERS)}, got {tier!r}")
     if kind == "choice" and not choices:
         raise ValueError("a 'choice' exercise needs its choices")
     if rtol < 0 or atol < 0:
@@ -121,7 +130,7 @@ def exercise(id: str, *, title: str, kind: str = "number", unit: str = "", rtol:
             raise ValueError(f"exercise {id} is registered twice")
         _REGISTRY[id] = Exercise(id, title, compute, kind, unit, float(rtol), float(atol), hint,
                                  tuple(str(c).lower() for c in choices),
-                                 tuple((slips or {}).items()))
+                                 tuple((slips or {}).items()), tier)
         return compute
 
     return register
