@@ -11,7 +11,7 @@ AXE    := node_modules/axe-core/axe.min.js
 FRAMES := book/_offline/_lab/.rendered
 LIBSTAMP := _build/.library-stamp
 
-.PHONY: book test lab clean benchmark axe mutation
+.PHONY: book pdf test lab clean benchmark axe mutation
 
 $(STAMP): requirements.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 10), "Python 3.10+ is needed"'
@@ -45,7 +45,13 @@ book: $(STAMP) $(FRAMES) $(LIBSTAMP)
 	rm -rf book/_offline/_mathjax book/_offline/.fetched
 	$(BIN)/jupyter-book build . -W -n --keep-going
 
-test: book axe
+# The printed book: Jupyter Book's LaTeX builder over the doctrees `book` made (nothing runs
+# twice). Needs Debian's texlive-latex-extra, texlive-xetex, latexmk (.ci/run installs them).
+pdf: book
+	$(BIN)/jupyter-book build . --builder pdflatex --keep-going
+	@test -s _build/latex/shaketable-lab.pdf && echo "PDF: _build/latex/shaketable-lab.pdf"
+
+test: book pdf axe
 	$(BIN)/python -m pytest tests shaketable_lab --nbval-lax book
 
 lab: $(STAMP)

@@ -27,6 +27,10 @@ execute:
   allow_errors: false
   run_in_temp: false
 
+latex:
+  latex_documents:
+    targetname: shaketable-lab.tex
+
 bibtex_bibfiles:
   - book/references.bib
 
@@ -92,6 +96,10 @@ sphinx:
       - shaketable.css
     html_js_files:
       - shaketable.js
+    # The PDF (make pdf): jupyterBook.cls asks for bbm, which Debian has only in the 1 GB
+    # texlive-fonts-extra; tools/latex/bbm.sty stands in (the book uses no \mathbbm).
+    latex_additional_files:
+      - tools/latex/bbm.sty
     html_extra_path:
       - book/_offline
     # The HTML book has no kernel: it skips widget views and shows the text/html

@@ -15,6 +15,7 @@ chapters:
   - file: book/12_replaying_an_earthquake
   - file: book/13_a_real_table
   - file: book/14_measuring_on_a_real_table
+  - file: book/instructors_guide
   - file: book/api_reference
     sections:
       - file: book/api_reference_model

@@ -353,6 +353,29 @@ def _fix_built_book(app, exc):
         fix_book(Path(app.outdir), title=app.config.html_title or app.config.project)
 
 
+_TAG = re.compile(r"\\tag\{([^}]*)\}")
+
+
+def _latex_tagged_math(app, doctree, docname):
+    """In the PDF, a display equation carrying the paper's number (``\\tag{9}``) is written as
+    one ``equation*`` with the tag outside any inner alignment: Sphinx wraps display math in
+    ``split``, where amsmath refuses ``\\tag``."""
+    if app.builder.format != "latex":
+        return
+    from docutils import nodes
+
+    for node in doctree.findall(nodes.math_block):
+        latex = node.astext()
+        tags = _TAG.findall(latex)
+        if not tags or node.get("nowrap"):
+            continue
+        body = _TAG.sub("", latex).strip()
+        inner = f"\\begin{{aligned}}{body}\\end{{aligned}}" if "\\\\" in body or "&" in body else body
+        new = f"\\begin{{equation*}}{inner}\\tag{{{tags[0]}}}\\end{{equation*}}"
+        node["nowrap"] = True
+        node.children = [nodes.Text(new)]
+
+
 def setup(app):
     # The chapters' kernels inherit this: shaketable_lab.course.cite then answers with the
     # sphinxcontrib-bibtex role (a linked citation) instead of JupyterLab's plain author-year text.
@@ -360,6 +383,7 @@ def setup(app):
     app.setup_extension("sphinx-mathjax-offline")
     app.connect("config-inited", _configure_mathjax)
     app.connect("build-finished", _fix_built_book, priority=900)
+    app.connect("doctree-resolved", _latex_tagged_math)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
 
 

@@ -19,29 +19,35 @@ from . import exercise
 __all__: list[str] = []
 
 _A, _F0, _FS = 0.1, 1.0, 10_000.0  # the paper's test: 10 cm, 1 Hz; 10 kHz controller
+_F_C = 2.0  # the paper's Coulomb friction, A
+_A_FAST, _F0_FAST = 0.05, 2.0  # Exercises 1.1-1.2: a faster, smaller test
+_I_PEAK_MAX = 4.0  # Exercise 1.8: the amplifier's peak current, A
+_I_RMS_MAX = 2.3  # Exercise 1.9: the RMS current budget, A
 
 
-@exercise("1.1", title="Peak acceleration of the reference", unit="m/s²", rtol=0.01,
-          hint="Differentiate r = A sin(ωt) twice; the peak is A·ω² with ω = 2π f0.")
+@exercise("1.1", title="Peak acceleration of a faster test", unit="m/s²", rtol=0.01,
+          tier="understand",
+          hint="Differentiate r = A sin(ωt) twice; the peak grows with the square of the frequency.")
 def _peak_acceleration():
-    return _A * (2.0 * math.pi * _F0) ** 2
+    return _A_FAST * (2.0 * math.pi * _F0_FAST) ** 2
 
 
-@exercise("1.2", title="Current that the inertia needs", unit="A", rtol=0.01,
-          hint="K_f is the current per unit acceleration (Eq. 10): i = K_f·A·ω².")
+@exercise("1.2", title="Current that the inertia needs", unit="A", rtol=0.01, tier="understand",
+          hint="K_f is the current per unit acceleration (Eq. 10).")
 def _inertial_current():
-    return PAPER_PLANT.K_f * _A * (2.0 * math.pi * _F0) ** 2
+    return PAPER_PLANT.K_f * _A_FAST * (2.0 * math.pi * _F0_FAST) ** 2
 
 
-@exercise("1.3", title="RMS current with friction", unit="A", rtol=0.02,
+@exercise("1.3", title="RMS current with friction", unit="A", rtol=0.02, tier="understand",
           hint="A sinusoid of amplitude K_f·A·ω² plus a ±F_c square wave in quadrature: "
                "their mean squares add.")
 def _rms_current():
     return simulate(ff_gain=0.0).metrics().rms_current_a
 
 
-@exercise("1.4", title="When the error peaks", unit="ms", rtol=0.05,
-          hint="Simulate FF = 0 and look at |r − x| between t = 1.25 s and t = 1.75 s.")
+@exercise("1.4", title="When the error peaks", unit="ms", rtol=0.05, tier="implement",
+          hint="Restrict the run to the half period after the reference's peak and find where "
+               "|r − x| is largest there.")
 def _error_peak_delay():
     res = simulate(ff_gain=0.0)
     half = (res.t >= 1.25) & (res.t < 1.75)
@@ -49,21 +55,50 @@ def _error_peak_delay():
     return 1e3 * (res.t[half][k] - 1.25)
 
 
-@exercise("1.5", title="A first guess of FF", unit="A", rtol=0.02,
+@exercise("1.5", title="A first guess of FF", unit="A", rtol=0.02, tier="understand",
           hint="Friction and feedforward meet at the same summing junction, in the same units.")
 def _ff_guess():
     return tune_feedforward(noise_m=PAPER_NOISE_M, seed=2019).ff_opt
 
 
-@exercise("1.6", title="Peak error removed by FF = F_c", unit="%", rtol=0.02,
-          hint="Compare metrics().max_error_m of simulate(ff_gain=0) and simulate(ff_gain=2).")
+@exercise("1.6", title="RMS error removed by FF = F_c", unit="%", rtol=0.02, tier="understand",
+          hint="A relative change: (before − after)/before, with the RMS tracking errors of the "
+               "runs without and with the feedforward.",
+          slips={"that is the reduction of the peak error; the exercise asks for the RMS error":
+                 lambda: _reduction("max_error_m")})
 def _improvement():
-    off = simulate(ff_gain=0.0).metrics().max_error_m
-    on = simulate(ff_gain=2.0).metrics().max_error_m
+    return _reduction("rms_error_m")
+
+
+def _reduction(field):
+    off = getattr(simulate(ff_gain=0.0).metrics(), field)
+    on = getattr(simulate(ff_gain=_F_C).metrics(), field)
     return 100.0 * (off - on) / off
 
 
 @exercise("1.7", title="Samples in one stick phase", unit="samples", rtol=0.03,
+          tier="understand",
           hint="theory.stick_time_s() gives the stick time; the controller runs at 10 kHz.")
 def _stick_samples():
     return theory.stick_time_s() * _FS
+
+
+@exercise("1.8", title="Amplitude for a peak-current limit", unit="mm", rtol=0.01,
+          tier="design",
+          hint="Just after a reversal the inertial current and the friction current have the same "
+               "sign: their peaks add.",
+          slips={"that leaves no current for the friction at the reversal":
+                 lambda: 1e3 * _I_PEAK_MAX / (PAPER_PLANT.K_f * (2.0 * math.pi * _F0) ** 2)})
+def _amplitude_for_peak_current():
+    return 1e3 * (_I_PEAK_MAX - _F_C) / (PAPER_PLANT.K_f * (2.0 * math.pi * _F0) ** 2)
+
+
+@exercise("1.9", title="Test frequency for an RMS-current budget", unit="Hz", rtol=0.01,
+          tier="design",
+          hint="Solve the RMS formula of the chapter for the inertial amplitude, then for ω0.",
+          slips={"that treats the inertial current's peak as its RMS value (the factor 1/√2)":
+                 lambda: math.sqrt(math.sqrt(_I_RMS_MAX**2 - _F_C**2) / (PAPER_PLANT.K_f * _A))
+                 / (2.0 * math.pi)})
+def _frequency_for_rms_current():
+    inertial_peak = math.sqrt(2.0 * (_I_RMS_MAX**2 - _F_C**2))
+    return math.sqrt(inertial_peak / (PAPER_PLANT.K_f * _A)) / (2.0 * math.pi)

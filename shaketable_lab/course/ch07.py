@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from .. import tuning
-from ..friction import Coulomb
+from .. import theory, tuning
+from ..friction import Coulomb, Viscous
 from ..hosidf import analyze_simulation
 from ..simulate import simulate
 from . import exercise
@@ -14,51 +14,88 @@ _PAPER_RUN = dict(noise_m=1e-5, seed=2019)
 """The chapter's running example: ±0.01 mm of noise, seed 2019, 10 periods."""
 
 
-@exercise("7.1", title="FF* for F_c = 3 A", unit="A", rtol=0.02,
+@exercise("7.1", title="FF* for F_c = 3 A", unit="A", rtol=0.02, tier="design",
           hint="Feedforward and friction enter at the same junction in the same units.")
 def _ff_star_3a():
     return tuning.tune_feedforward(friction=Coulomb(3.0), ff_max=6.0, **_PAPER_RUN).ff_opt
 
 
-@exercise("7.2", title="How many harmonics enter J at FF = 0", unit="harmonics", atol=0.5,
-          hint="N_K of Eq. 7: count the η-significant harmonics k = 2…10 of the FF = 0 run "
-               "(noise ±0.01 mm, seed 2019).")
-def _n_k_at_zero():
-    a = analyze_simulation(simulate(ff_gain=0.0, **_PAPER_RUN))
+@exercise("7.2", title="How many harmonics enter J at FF = 4.5 A", unit="harmonics", rtol=0.0,
+          atol=0.01, tier="understand",
+          hint="N_K of Eq. 7 is a whole number: count the η-significant harmonics k = 2…10 of the "
+               "FF = 4.5 A run (noise ±0.01 mm, seed 2019). Which kinds of harmonic can stand "
+               "above the floor there?",
+          slips={"that counts the odd harmonics only; at this FF the even ones are there too":
+                 lambda: 4.0})
+def _n_k_overcompensated():
+    a = analyze_simulation(simulate(ff_gain=4.5, **_PAPER_RUN))
     return int(np.count_nonzero(a.significant[2:]))
 
 
-@exercise("7.3", title="J at FF = 0 by the fixed-set sum", unit="", rtol=0.02,
-          hint="Sum |Ȳ(kω0)|/|Ȳ(ω0)| over k = 2…10, significant or not — or sum the harmonic "
-               "formula over the odd k and divide by the fundamental.")
-def _sum_cost_at_zero():
-    a = analyze_simulation(simulate(ff_gain=0.0, **_PAPER_RUN))
+@exercise("7.3", title="J_Σ at FF = 1.25 A by the fixed-set sum", unit="", rtol=0.01,
+          tier="understand",
+          hint="Sum |Ȳ(kω0)|/|Ȳ(ω0)| over k = 2…10, significant or not — or take the slope of "
+               "the V times the friction left over, |F_c − FF|.")
+def _sum_cost():
+    a = analyze_simulation(simulate(ff_gain=1.25, **_PAPER_RUN))
     return tuning.hosidf_cost(a, method="sum")
 
 
-@exercise("7.4", title="Predicted half-width of the zero-cost band", unit="A", rtol=0.03,
+@exercise("7.4", title="Predicted half-width of the zero-cost band at η = 0.99", unit="A",
+          rtol=0.03, tier="implement",
           hint="Harmonic k hides below its threshold while 4|F_c − FF|/(πk)·|P_s(jkω0)| < "
-               "√(F^η)·σ(kω0); take σ from the FF = F_c run (±0.01 mm, seed 2019) and the "
-               "smallest bound over the odd k.")
+               "√(F^η)·σ(kω0); take σ from the FF = F_c run (±0.01 mm, seed 2019) analysed at "
+               "η = 0.99, and the smallest bound over the odd k.",
+          slips={"that is the half-width at η = 0.95; the threshold of η = 0.99 is higher":
+                 lambda: tuning.predicted_band_half_width(
+                     analyze_simulation(simulate(ff_gain=2.0, **_PAPER_RUN))).half_width_a})
 def _band_half_width():
-    a = analyze_simulation(simulate(ff_gain=2.0, **_PAPER_RUN))
+    a = analyze_simulation(simulate(ff_gain=2.0, **_PAPER_RUN), eta=0.99)
     return tuning.predicted_band_half_width(a).half_width_a
 
 
 @exercise("7.5", title="Significant at FF = F_c with ±0.1 mm of noise", kind="set",
-          hint="Run FF = 2 A with noise_m = 1e-4 (seed 2019) and list the η-significant k >= 2; "
+          tier="understand",
+          hint="Run FF = 2 A with ±0.1 mm of noise (seed 2019) and list the η-significant k >= 2; "
                "then ask whether another seed changes the list.")
 def _residual_set():
     a = analyze_simulation(simulate(ff_gain=2.0, noise_m=1e-4, seed=2019))
     return {int(k) for k in np.nonzero(a.significant[2:])[0] + 2}
 
 
-@exercise("7.6", title="The slope of the V", unit="1/A", rtol=0.02,
-          hint="By the harmonic formula the fixed-set sum is |F_c − FF| times the sum over odd k of "
-               "4|P_s(jkω0)|/(πk), divided by the fundamental |Ȳ(ω0)| ≈ A.")
-def _slope():
-    from .. import theory
+def _slope_2hz(fundamental_m=None):
+    per_amp = theory.predicted_harmonics(coulomb_a=1.0, ff_gain=0.0, f0_hz=2.0)
+    if fundamental_m is None:
+        fundamental_m = analyze_simulation(simulate(ff_gain=0.0, f0_hz=2.0, **_PAPER_RUN)).amplitude[1]
+    return float(np.nansum(per_amp[2:]) / fundamental_m)
 
-    a = analyze_simulation(simulate(ff_gain=0.0, **_PAPER_RUN))
-    per_amp = theory.predicted_harmonics(coulomb_a=1.0, ff_gain=0.0)
-    return float(np.nansum(per_amp[2:]) / a.amplitude[1])
+
+@exercise("7.6", title="The slope of the V at 2 Hz", unit="1/A", rtol=0.01, tier="understand",
+          hint="By the harmonic formula the fixed-set sum is |F_c − FF| times the sum over odd k of "
+               "4|P_s(jkω0)|/(πk), divided by the fundamental |Ȳ(ω0)| — at ω0 = 2π·2 rad/s.",
+          slips={"that divides by A = 0.1 m; at 2 Hz the measured fundamental |Ȳ(ω0)| differs "
+                 "from A by more than the tolerance": lambda: _slope_2hz(0.1),
+                 "that is the slope at 1 Hz; the exercise runs the reference at 2 Hz":
+                 lambda: float(np.nansum(theory.predicted_harmonics(coulomb_a=1.0, ff_gain=0.0)[2:])
+                               / analyze_simulation(simulate(ff_gain=0.0, **_PAPER_RUN)).amplitude[1])})
+def _slope():
+    return _slope_2hz()
+
+
+@exercise("7.7", title="The resolution of a short, strict design", unit="A", rtol=0.02,
+          tier="design",
+          hint="Tune with ±0.1 mm of noise, 3 periods (N = 2 after the transient), η = 0.999, "
+               "seed 2019, FF from 0 to 6 A; the band's half-width is half the distance between "
+               "its edges.")
+def _short_band_half_width():
+    band = tuning.tune_feedforward(ff_max=6.0, noise_m=1e-4, periods=3, eta=0.999, seed=2019).band
+    return float(0.5 * (band[1] - band[0]))
+
+
+@exercise("7.8", title="FF* for Coulomb plus viscous friction", unit="A", rtol=0.02, tier="design",
+          hint="Ask which part of the friction makes higher harmonics: the cost sees only those.",
+          slips={"that adds the viscous force at the peak velocity, b·Aω0; a linear force makes no "
+                 "harmonics, so the cost does not see it":
+                 lambda: 2.0 + 5.0 * 0.1 * 2 * np.pi})
+def _ff_star_viscous():
+    return tuning.tune_feedforward(friction=Viscous(2.0, 5.0), ff_max=8.0, **_PAPER_RUN).ff_opt

@@ -676,6 +676,10 @@ class LabExplorer:
         data, meta = bundle if isinstance(bundle, tuple) else (bundle, {})
         data = dict(data)
         data["text/html"] = "".join(static_fallback_html(g) for g in self.static_grid)
+        if self.image.value:  # the printed book (LaTeX has no HTML): the picture at the start values
+            import base64
+
+            data["image/png"] = base64.b64encode(bytes(self.image.value)).decode("ascii")
         return (data, meta) if meta else data
 
 
