@@ -111,7 +111,7 @@ def exercise(id: str, *, title: str, kind: str = "number", unit: str = "", rtol:
     ----------
     id : str
         ``"chapter.number"``.
-    title, kind, unit, rtol, atol, hint, choices
+    title, kind, unit, rtol, atol, hint, choices, tier
         As the attributes of :class:`Exercise`.
     slips : dict of str to callable, optional
         Known wrong routes: message → function computing the answer that route gives.

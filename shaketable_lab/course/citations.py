@@ -59,7 +59,15 @@ def _author_text(entry) -> str:
 
 
 class Citation:
-    """One or more bibliography keys, shown as author–year text or as the build's cite role."""
+    """One or more bibliography keys, shown as author–year text or as the build's cite role.
+
+    Parameters
+    ----------
+    keys : tuple of str
+        Keys of ``book/references.bib``.
+    textual : bool
+        "Author (year)" when true, "(Author, year)" when false.
+    """
 
     def __init__(self, keys: tuple[str, ...], textual: bool):
         if not keys:

@@ -46,7 +46,13 @@ _SCHEMA = 3
 
 
 def assignment_name(chapter: int) -> str:
-    """The nbgrader assignment of a chapter: ``"ch04"``."""
+    """The nbgrader assignment of a chapter: ``"ch04"``.
+
+    Parameters
+    ----------
+    chapter : int
+        A chapter with exercises.
+    """
     _chapter(chapter)
     return f"ch{chapter:02d}"
 
@@ -61,7 +67,13 @@ def _chapter(chapter) -> int:
 
 
 def chapter_notebook(chapter: int) -> Path:
-    """The book's notebook of ``chapter``."""
+    """The book's notebook of ``chapter``.
+
+    Parameters
+    ----------
+    chapter : int
+        A chapter with exercises.
+    """
     _chapter(chapter)
     found = sorted(BOOK.glob(f"{chapter:02d}_*.ipynb"))
     if not found:
@@ -104,6 +116,11 @@ def _nbgrader(cell_id: str, *, solution: bool, grade: bool, locked: bool, points
 
 def source_notebook(chapter: int) -> dict:
     """nbgrader's source notebook of ``chapter`` (a notebook dict, nbformat 4).
+
+    Parameters
+    ----------
+    chapter : int
+        A chapter with exercises.
 
     Raises
     ------
@@ -251,6 +268,15 @@ def grade(chapter: int, course_dir, *, timeout_s: int = 600) -> list[dict]:
 
     Submissions are nbgrader's layout: ``course_dir/submitted/<student>/chNN/chNN.ipynb``.
 
+    Parameters
+    ----------
+    chapter : int
+        The chapter released earlier with :func:`release`.
+    course_dir : path
+        The nbgrader course folder.
+    timeout_s : int
+        Per-cell execution limit while grading, s.
+
     Returns
     -------
     list of dict
@@ -291,7 +317,15 @@ def grade(chapter: int, course_dir, *, timeout_s: int = 600) -> list[dict]:
 
 
 def write_grades_csv(rows: list[dict], path) -> Path:
-    """Write :func:`grade`'s rows as CSV (one row per student), atomically."""
+    """Write :func:`grade`'s rows as CSV (one row per student), atomically.
+
+    Parameters
+    ----------
+    rows : list of dict
+        As :func:`grade` returns them.
+    path : path
+        A regular file to write (replaced whole, never half-written).
+    """
     from ..io import check_output_path
 
     path = check_output_path(path, name="path")

@@ -37,7 +37,19 @@ NEEDS = {
 
 @dataclass(frozen=True)
 class ExerciseOutline:
-    """One exercise as the chapter titles it."""
+    """One exercise as the chapter titles it.
+
+    Attributes
+    ----------
+    id : str
+        ``"4.1"``.
+    tier : str
+        One of ``TIERS``.
+    title : str
+        The title after the tier.
+    checked : bool
+        Whether ``check`` knows its answer.
+    """
 
     id: str
     tier: str
@@ -47,7 +59,18 @@ class ExerciseOutline:
 
 @dataclass(frozen=True)
 class ChapterOutline:
-    """A chapter: its number, title, learning goals and exercises."""
+    """A chapter: its number, title, learning goals and exercises.
+
+    Attributes
+    ----------
+    number : int
+    title : str
+        Without the chapter number.
+    goals : tuple of str
+        The "Learning goals" box, one item each.
+    exercises : tuple of ExerciseOutline
+        In page order.
+    """
 
     number: int
     title: str
