@@ -2,7 +2,9 @@
 
 Imported lazily by :func:`shaketable_lab.simulate.simulate` so that
 ``import shaketable_lab`` does not pay for numba; the compiled code is cached
-on disk (``cache=True``) after the first call.
+on disk after the first call, stamped by this file *and* ``friction.py``,
+whose laws it inlines (:mod:`shaketable_lab._numba_cache`): an edit to either
+recompiles.
 
 Per controller sample :math:`k` (period :math:`T = 1/f_s`):
 
@@ -52,26 +54,30 @@ the bristle damping (see ``shaketable_lab.simulate``).
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
 from . import friction as _law
+from ._numba_cache import jit as _jit
+
+# Every file whose code the kernel compiles: the cache is stale when any of them changes.
+SOURCES = (__file__, _law.__file__)
 
 LAW_EXACT, LAW_STRIBECK, LAW_LUGRE = 0, 1, 2
 
 
 # The friction laws are friction.py's own functions, compiled here (one copy of each law).
-_sliding_friction = njit(cache=True, inline="always")(_law.sliding_friction_a)
-_static_friction = njit(cache=True, inline="always")(_law.static_friction_a)
-_lugre_friction = njit(cache=True, inline="always")(_law.lugre_friction_a)
+_sliding_friction = _jit(SOURCES, inline="always")(_law.sliding_friction_a)
+_static_friction = _jit(SOURCES, inline="always")(_law.static_friction_a)
+_lugre_friction = _jit(SOURCES, inline="always")(_law.lugre_friction_a)
 
 
-@njit(cache=True, inline="always")
+@_jit(SOURCES, inline="always")
 def _slide_level(speed, F_c, F_s, v_s):
     """The Stribeck level g(|v|), A."""
     return _sliding_friction(speed, 1.0, F_c, F_s, v_s, 0.0)
 
 
-@njit(cache=True, inline="always")
+@_jit(SOURCES, inline="always")
 def _sliding_direction(stuck, cur, v, F_s):
     """Direction of sliding (+1 or -1), and whether a stuck stage stays stuck (|i| <= F_s)."""
     if stuck:
@@ -81,7 +87,7 @@ def _sliding_direction(stuck, cur, v, F_s):
     return (1.0 if v > 0.0 else -1.0), False
 
 
-@njit(cache=True, inline="always")
+@_jit(SOURCES, inline="always")
 def _advance_exact(x, v, stuck, cur, h, inv_K_f, K_f, F_c, F_s, b):
     """Advance one hold interval of length h exactly (Coulomb/viscous); return (x, v, stuck)."""
     rem = h
@@ -123,7 +129,7 @@ def _advance_exact(x, v, stuck, cur, h, inv_K_f, K_f, F_c, F_s, b):
     return x, v, stuck
 
 
-@njit(cache=True)
+@_jit(SOURCES)
 def _advance_stribeck(x, v, stuck, cur, h, inv_K_f, F_c, F_s, v_s, b, n_sub):
     """Advance one hold interval with Stribeck friction by RK4 sub-steps."""
     rem = h
@@ -163,13 +169,13 @@ def _advance_stribeck(x, v, stuck, cur, h, inv_K_f, F_c, F_s, v_s, b, n_sub):
     return x, v, stuck
 
 
-@njit(cache=True, inline="always")
+@_jit(SOURCES, inline="always")
 def _bristle_rate_coefficient(speed, F_c, F_s, v_s, s0):
     """lambda = sigma_0 |v| / g(v), 1/s: the rate at which the bristle deflection relaxes."""
     return s0 * speed / _slide_level(speed, F_c, F_s, v_s)
 
 
-@njit(cache=True, inline="always")
+@_jit(SOURCES, inline="always")
 def _phi123(y):
     """phi_1..3 of the exponential integrator at -y: (1-e^-y)/y, (1-phi_1)/y, (1/2-phi_2)/y."""
     if y < 0.02:  # Taylor series: the closed forms lose digits to cancellation here
@@ -182,7 +188,7 @@ def _phi123(y):
     return p1, p2, (0.5 - p2) * inv_y
 
 
-@njit(cache=True, inline="always")
+@_jit(SOURCES, inline="always")
 def _advance_lugre(x, v, z, cur, h, n_sub, inv_K_f, F_c, F_s, v_s, s0, s1, s2):
     """Advance one hold interval with LuGre friction (see the module notes); return (x, v, z)."""
     hs = h / n_sub
@@ -297,8 +303,8 @@ def _closed_loop(r, rdot, rddot, noise, dt, K_f, K_P, K_D, alpha, acc_gain, ff_m
     return 0
 
 
-closed_loop = njit(cache=True, parallel=True)(_closed_loop)
-closed_loop_serial = njit(cache=True)(_closed_loop)  # one row: no thread start-up
+closed_loop = _jit(SOURCES, parallel=True)(_closed_loop)
+closed_loop_serial = _jit(SOURCES)(_closed_loop)  # one row: no thread start-up
 
 
 def run(r, rdot, rddot, noise, dt, K_f, K_P, K_D, alpha, acc_gain, ff_measured,

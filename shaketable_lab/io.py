@@ -308,6 +308,14 @@ def _columns_for_writing(columns: dict):
 _ROWS_PER_CHUNK = 65_536
 
 
+def _keep_owner(tmp, old) -> None:
+    """As root on POSIX, give the replacement the replaced file's owner (Windows has no owners)."""
+    geteuid = getattr(os, "geteuid", None)  # absent on Windows
+    if geteuid is not None and hasattr(os, "chown") and geteuid() == 0 \
+            and (old.st_uid, old.st_gid) != (0, 0):
+        os.chown(tmp, old.st_uid, old.st_gid)
+
+
 def write_csv(stream, columns: dict, *, fmt: str = "%.12g") -> None:
     """Write columns as CSV (a header row, then one row per sample) to an open text stream.
 
@@ -374,8 +382,7 @@ def write_record(path, columns: dict, *, fmt: str = "%.12g") -> None:
             os.chmod(tmp, 0o666 & ~_umask())
         else:
             os.chmod(tmp, stat.S_IMODE(old.st_mode))
-            if os.geteuid() == 0 and (old.st_uid, old.st_gid) != (0, 0):
-                os.chown(tmp, old.st_uid, old.st_gid)
+            _keep_owner(tmp, old)
         os.replace(tmp, target)
     except BaseException as exc:
         if os.path.exists(tmp):

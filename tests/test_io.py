@@ -61,3 +61,17 @@ def test_record_to_csv_round_trip(tmp_path):
     assert again.read_text() == path.read_text()
     with pytest.raises(ValueError, match="does not exist"):
         rec.to_csv(tmp_path / "no" / "x.csv")
+
+
+def test_overwriting_a_csv_needs_no_posix_only_call(tmp_path, monkeypatch):
+    """Windows has no os.geteuid / os.chown: replacing an existing CSV must not need them."""
+    import os
+
+    from shaketable_lab.io import read_record, write_record
+
+    target = tmp_path / "run.csv"
+    write_record(target, {"t": [0.0, 0.001, 0.002], "y": [1.0, 2.0, 3.0]})
+    monkeypatch.delattr(os, "geteuid", raising=False)
+    monkeypatch.delattr(os, "chown", raising=False)
+    write_record(target, {"t": [0.0, 0.001, 0.002], "y": [3.0, 4.0, 5.0]})
+    assert list(read_record(target).column("y")) == [3.0, 4.0, 5.0]
