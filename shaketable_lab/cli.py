@@ -8,6 +8,7 @@ standard error and exits with status 2, and nothing is written.
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import math
 import os
@@ -42,8 +43,19 @@ _NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infin
 _STDOUT = [None]  # where --help and --version print (the out= of main)
 
 
+class _HelpFormatter(argparse.HelpFormatter):
+    """argparse's own ``%(default)s``, with a float default written short (2, 0.05, 200000)."""
+
+    def _expand_help(self, action):
+        if isinstance(action.default, float):
+            action = copy.copy(action)
+            action.default = format(action.default, "g")
+        return super()._expand_help(action)
+
+
 class _Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", _HelpFormatter)
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = _NEGATIVE_NUMBER
 
@@ -60,9 +72,9 @@ def _add_model_options(p, *, with_ff: bool, periodic: bool = True):
 
     g = p.add_argument_group("model")
     g.add_argument("--friction", type=float, default=2.0, metavar="FC",
-                   help="Coulomb friction level F_c, A (default 2)")
+                   help="Coulomb friction level F_c, A (default %(default)s)")
     g.add_argument("--friction-model", choices=("coulomb", "viscous", "stribeck", "lugre"),
-                   default="coulomb", help="friction law (default coulomb)")
+                   default="coulomb", help="friction law (default %(default)s)")
     g.add_argument("--viscous", type=float, default=None, metavar="B",
                    help="viscous coefficient b (LuGre: sigma_2), A·s/m "
                         "(viscous/stribeck: default 0; lugre: default 0.5)")
@@ -71,24 +83,24 @@ def _add_model_options(p, *, with_ff: bool, periodic: bool = True):
     g.add_argument("--stribeck-velocity", type=float, default=None, metavar="VS",
                    help="Stribeck velocity v_s, m/s (stribeck: default 0.005; lugre: 0.001)")
     g.add_argument("--sigma0", type=float, default=2e5, metavar="S0",
-                   help="LuGre bristle stiffness sigma_0, A/m (default 2e5)")
+                   help="LuGre bristle stiffness sigma_0, A/m (default %(default)s)")
     g.add_argument("--sigma1", type=float, default=300.0, metavar="S1",
-                   help="LuGre bristle damping sigma_1, A·s/m (default 300)")
+                   help="LuGre bristle damping sigma_1, A·s/m (default %(default)s)")
     if with_ff:
         g.add_argument("--ff", type=float, default=0.0, metavar="FF",
-                       help="friction feedforward gain FF, A (default 0)")
+                       help="friction feedforward gain FF, A (default %(default)s)")
     if periodic:
         g.add_argument("--amplitude", type=float, default=0.1, metavar="A",
-                       help="reference amplitude, m (default 0.1)")
+                       help="reference amplitude, m (default %(default)s)")
         g.add_argument("--f0", type=float, default=1.0, metavar="HZ",
-                       help="reference frequency, Hz (default 1)")
+                       help="reference frequency, Hz (default %(default)s)")
         g.add_argument("--periods", type=int, default=10, metavar="N",
-                       help="periods to simulate (default 10)")
+                       help="periods to simulate (default %(default)s)")
     g.add_argument("--fs", type=float, default=10_000.0, metavar="HZ",
-                   help="controller sample rate, Hz (default 10000)")
+                   help="controller sample rate, Hz (default %(default)s)")
     g.add_argument("--noise", type=float, default=0.0, metavar="AMPLITUDE",
-                   help="sensor noise amplitude a, m: uniform on (-a, a) (default 0)")
-    g.add_argument("--seed", type=int, default=0, metavar="S", help="noise seed (default 0)")
+                   help="sensor noise amplitude a, m: uniform on (-a, a) (default %(default)s)")
+    g.add_argument("--seed", type=int, default=0, metavar="S", help="noise seed (default %(default)s)")
     g.add_argument("--derivative-cutoff", type=float, default=None, metavar="HZ",
                    help="first-order derivative filter cutoff, Hz (default: no filter)")
     g.add_argument("--acceleration-ff", action="store_true",
@@ -113,7 +125,7 @@ def _add_model_options(p, *, with_ff: bool, periodic: bool = True):
                         "(default: the table's, or none)")
     t.add_argument("--delay-samples", type=int, default=0, metavar="N",
                    help="computation delay: the current computed at sample k is applied "
-                        "at k+N (default 0)")
+                        "at k+N (default %(default)s)")
 
 
 def _add_cost_option(p):
@@ -121,21 +133,21 @@ def _add_cost_option(p):
 
     p.add_argument("--method", choices=COST_METHODS, default=COST_METHODS[0],
                    help="cost: " + ", ".join(f"{m} ({COST_LABELS[m]})" for m in COST_METHODS)
-                        + f" (default {COST_METHODS[0]})")
+                        + " (default %(default)s)")
 
 
 def _add_measurement_options(p):
     """Reading, timing and analysis options shared by ``analyze`` and ``sweep``."""
     p.add_argument("--input", default="r", metavar="COL",
-                   help="input column by name or position 1, 2, … without the time (default r)")
+                   help="input column by name or position 1, 2, … without the time (default %(default)s)")
     p.add_argument("--output", default="y", metavar="COL",
-                   help="output column by name or position (default y)")
+                   help="output column by name or position (default %(default)s)")
     p.add_argument("--scale", type=float, default=1.0, metavar="FACTOR",
-                   help="factor on the output column, e.g. 0.001 for mm (default 1)")
-    p.add_argument("--harmonics", type=int, default=10, metavar="K", help="highest harmonic (default 10)")
-    p.add_argument("--eta", type=float, default=0.95, help="confidence level of Eq. 8 (default 0.95)")
+                   help="factor on the output column, e.g. 0.001 for mm (default %(default)s)")
+    p.add_argument("--harmonics", type=int, default=10, metavar="K", help="highest harmonic (default %(default)s)")
+    p.add_argument("--eta", type=float, default=0.95, help="confidence level of Eq. 8 (default %(default)s)")
     p.add_argument("--skip-periods", type=int, default=1, metavar="N",
-                   help="transient periods to drop (default 1)")
+                   help="transient periods to drop (default %(default)s)")
     _add_cost_option(p)
     g = p.add_argument_group("reading a real export")
     g.add_argument("--time", default=None, metavar="COL",
@@ -152,7 +164,7 @@ def _add_measurement_options(p):
                    help="ignore a column (a text status column, say); may be repeated")
     g = p.add_argument_group("checks")
     g.add_argument("--detrend", choices=("none", "linear"), default="none",
-                   help="remove a linear drift from the output before the analysis (default none)")
+                   help="remove a linear drift from the output before the analysis (default %(default)s)")
     g.add_argument("--current", default=None, metavar="COL",
                    help="current column, for the saturation check")
     g.add_argument("--current-limit", type=float, default=None, metavar="A",
@@ -195,11 +207,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("tune", help="find FF* by the HOSIDF cost on the model")
     _add_model_options(p, with_ff=False)
-    p.add_argument("--ff-min", type=float, default=0.0, help="lower end of the search, A (default 0)")
-    p.add_argument("--ff-max", type=float, default=30.0, help="upper end of the search, A (default 30)")
+    p.add_argument("--ff-min", type=float, default=0.0, help="lower end of the search, A (default %(default)s)")
+    p.add_argument("--ff-max", type=float, default=30.0, help="upper end of the search, A (default %(default)s)")
     _add_cost_option(p)
-    p.add_argument("--harmonics", type=int, default=10, metavar="K", help="highest harmonic (default 10)")
-    p.add_argument("--eta", type=float, default=0.95, help="confidence level of Eq. 8 (default 0.95)")
+    p.add_argument("--harmonics", type=int, default=10, metavar="K", help="highest harmonic (default %(default)s)")
+    p.add_argument("--eta", type=float, default=0.95, help="confidence level of Eq. 8 (default %(default)s)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
     p = sub.add_parser("reproduce", help="the paper's pipeline: paper-versus-ours table")
@@ -218,23 +230,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dt", type=float, default=None, metavar="S",
                    help="time step of a plain record file, s")
     p.add_argument("--duration", type=float, default=20.0, metavar="S",
-                   help="length of the synthetic motion, s (default 20)")
+                   help="length of the synthetic motion, s (default %(default)s)")
     p.add_argument("--pga", type=float, default=0.3, metavar="G",
-                   help="peak ground acceleration of the synthetic motion, g (default 0.3)")
+                   help="peak ground acceleration of the synthetic motion, g (default %(default)s)")
     scale = p.add_mutually_exclusive_group()
     scale.add_argument("--scale", type=float, default=None, metavar="F",
-                       help="factor on the record's acceleration (default 1)")
+                       help="factor on the record's acceleration (default 1: the record as it is)")
     scale.add_argument("--fit-stroke", action="store_true",
                        help="the largest scale whose displacement peaks at 90 %% of the stroke")
     p.add_argument("--time-scale", type=float, default=1.0, metavar="F",
-                   help="play the record F times slower (similitude; default 1)")
+                   help="play the record F times slower (similitude; default %(default)s)")
     p.add_argument("--stroke", type=float, default=None, metavar="M",
                    help="stroke for the limit check and --fit-stroke, m (default: the table's, "
                         "else 0.0762 for --fit-stroke and no check)")
     p.add_argument("--ilc-iterations", type=int, default=0, metavar="N",
-                   help="runs of iterative drive correction after the first (default 0)")
+                   help="runs of iterative drive correction after the first (default %(default)s)")
     p.add_argument("--damping", type=float, default=0.05,
-                   help="damping ratio of the response spectra (default 0.05)")
+                   help="damping ratio of the response spectra (default %(default)s)")
     _add_model_options(p, with_ff=True, periodic=False)
     p.add_argument("--csv", metavar="FILE",
                    help="write the run as CSV with header t,command,drive,x,y,i,acceleration "
@@ -259,15 +271,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--mystery", type=int, required=True, metavar="SEED",
                    help="which mystery table (the same seed is the same table everywhere)")
     p.add_argument("--ff", type=float, default=0.0, metavar="FF",
-                   help="friction feedforward gain FF, A (default 0)")
+                   help="friction feedforward gain FF, A (default %(default)s)")
     p.add_argument("--f0", type=float, default=1.0, metavar="HZ",
-                   help="reference frequency, Hz (default 1)")
+                   help="reference frequency, Hz (default %(default)s)")
     p.add_argument("--amplitude", type=float, default=0.05, metavar="M",
-                   help="reference amplitude, m (default 0.05; the stroke is ±0.0762)")
+                   help="reference amplitude, m (default %(default)s; the stroke is ±0.0762)")
     p.add_argument("--periods", type=int, default=10, metavar="N",
-                   help="periods to run (default 10)")
+                   help="periods to run (default %(default)s)")
     p.add_argument("--repeat", type=int, default=0, metavar="K",
-                   help="repetition number: another noise realisation (default 0)")
+                   help="repetition number: another noise realisation (default %(default)s)")
     p.add_argument("--csv", metavar="FILE", help="write the record as CSV with header t,r,y,i "
                                                  "('-': to standard output)")
     p.add_argument("--reveal", action="store_true",

@@ -1,7 +1,7 @@
 """The command line's documented interface: every command's ``--help`` against the text on record.
 
 The help is what a user reads to learn the options, their units and their defaults
-(``%(default)s``): a change to an option's name, type, choices, default or wording shows up
+(argparse's ``%(default)s``, float defaults written short): a change to an option's name, type, choices, default or wording shows up
 here.  When a change is meant, write the new texts with::
 
     python tests/test_cli_help.py --update
@@ -44,6 +44,21 @@ def help_texts() -> dict:
             del os.environ["COLUMNS"]
         else:
             os.environ["COLUMNS"] = before
+
+
+def test_defaults_in_the_help_are_argparse_s_own():
+    """A default written out by hand in a help string drifts from the code: argparse fills it in."""
+    import ast
+
+    from shaketable_lab import cli
+
+    tree = ast.parse(Path(cli.__file__).read_text(encoding="utf-8"))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call) and getattr(node.func, "attr", "") == "add_argument":
+            kw = {k.arg: k.value for k in node.keywords}
+            if "help" in kw and isinstance(kw.get("default"), ast.Constant) and kw["default"].value is not None:
+                text = ast.unparse(kw["help"])
+                assert "default %(default)s" in text or "default" not in text, text
 
 
 def test_every_command_has_a_recorded_help():
