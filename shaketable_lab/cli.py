@@ -258,11 +258,11 @@ def build_parser() -> argparse.ArgumentParser:
     csub = p.add_subparsers(dest="course_command", required=True, parser_class=_Parser)
     q = csub.add_parser("release", help="write the student release of a chapter into an nbgrader "
                                         "course folder (source/chNN, release/chNN)")
-    q.add_argument("chapter", type=int, metavar="CHAPTER", help="chapter number (1-10, 12-14)")
+    q.add_argument("chapter", type=int, metavar="CHAPTER", help="chapter number (1-14)")
     q.add_argument("--course-dir", required=True, metavar="DIR", help="the nbgrader course folder")
     q = csub.add_parser("grade", help="autograde submitted/<student>/chNN/chNN.ipynb: points per "
                                       "student and exercise")
-    q.add_argument("chapter", type=int, metavar="CHAPTER", help="chapter number (1-10, 12-14)")
+    q.add_argument("chapter", type=int, metavar="CHAPTER", help="chapter number (1-14)")
     q.add_argument("--course-dir", required=True, metavar="DIR", help="the nbgrader course folder")
     q.add_argument("--csv", metavar="FILE", help="also write the table as CSV")
 

@@ -95,7 +95,7 @@ def test_grading_gives_full_marks_zero_and_exactly_the_one_answer(course, tmp_pa
 def test_bad_requests_get_one_line_and_status_2(tmp_path):
     a_file = tmp_path / "f"
     a_file.write_text("x")
-    for argv, words in ((["course", "release", "11", "--course-dir", str(tmp_path)], "CHAPTER must be one of"),
+    for argv, words in ((["course", "release", "15", "--course-dir", str(tmp_path)], "CHAPTER must be one of"),
                         (["course", "release", "2", "--course-dir", str(a_file)], "not a folder"),
                         (["course", "grade", "2", "--course-dir", str(tmp_path / "none")], "run the release first")):
         out, err = io.StringIO(), io.StringIO()
@@ -105,6 +105,6 @@ def test_bad_requests_get_one_line_and_status_2(tmp_path):
 
 def test_library_refuses_chapters_without_exercises():
     with pytest.raises(ValueError, match="chapter must be one of"):
-        kit.source_notebook(11)
+        kit.source_notebook(15)
     with pytest.raises(TypeError, match="whole number"):
         kit.source_notebook("2")

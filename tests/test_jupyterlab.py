@@ -38,16 +38,16 @@ def _shot(page, name):
 
 def test_myst_renders_exercises_with_their_solutions_folded(lab_page):
     page = lab_page
-    exercise = page.locator(".jp-MarkdownCell .myst-exercise", has_text="Exercise 1").first
+    exercise = page.locator(".jp-MarkdownCell .myst-exercise", has_text="11.1").first
     exercise.scroll_into_view_if_needed()
     exercise.wait_for(timeout=30_000)
-    solution = page.locator(".jp-MarkdownCell details", has_text="Solution to Exercise 1").first
+    solution = page.locator(".jp-MarkdownCell details", has_text="Solution to Exercise").first
     solution.wait_for(state="attached", timeout=30_000)
     assert solution.evaluate("(d) => d.open") is False
     body = solution.locator(":scope > :not(summary)").first
     assert not body.is_visible()  # the worked solution is folded away
     # the raw markup is gone
-    cell_text = page.locator(".jp-MarkdownCell", has=page.locator(".myst-exercise", has_text="Exercise 1")) \
+    cell_text = page.locator(".jp-MarkdownCell", has=page.locator(".myst-exercise", has_text="11.1")) \
         .first.inner_text()
     assert "```{exercise}" not in cell_text and "{solution}" not in cell_text and ":class: dropdown" not in cell_text
     admonition = page.locator(".jp-MarkdownCell .myst-admonition", has_text="Learning goals").first

@@ -34,8 +34,8 @@ import numpy as np
 
 __all__ = ["Exercise", "CheckResult", "exercise", "exercises", "check", "cite", "CHAPTERS"]
 
-CHAPTERS = (*range(1, 11), 12, 13, 14)
-"""Chapters whose exercises are registered here (the lab, chapter 11, has none)."""
+CHAPTERS = tuple(range(1, 15))
+"""Chapters whose exercises are registered here (every chapter, the lab included)."""
 
 KINDS = ("number", "array", "set", "choice", "bool")
 TIERS = ("understand", "implement", "design")

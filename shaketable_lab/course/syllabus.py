@@ -111,7 +111,7 @@ def outline() -> list[ChapterOutline]:
         checked = set()
         try:
             checked = {e.id for e in exercises(number)}
-        except ValueError:  # the lab (chapter 11) registers none
+        except ValueError:  # a chapter that registers none
             pass
         items = []
         for m in _EXERCISE.finditer(text):
