@@ -251,6 +251,15 @@ def _number_slip(ex: Exercise, v: float, ref: float) -> str | None:
     return None
 
 
+def _tolerance_text(ex: Exercise, ref: float) -> str:
+    """What the check accepts, in words (no number that depends on the reference)."""
+    if ex.rtol == 0 and ex.atol < 0.5 and float(ref).is_integer():
+        return "a whole number is asked"
+    if ex.rtol == 0:
+        return f"the check accepts {ex.atol:g}{(' ' + ex.unit) if ex.unit else ''} either side"
+    return f"the check accepts {100 * ex.rtol:g} % either side"
+
+
 def _verdict(ex: Exercise, value, ref) -> tuple[bool, str]:
     """(right?, why not) — never the direction of a plain miss, never a count of what is missing."""
     unit = f" {ex.unit}" if ex.unit else ""
@@ -268,7 +277,7 @@ def _verdict(ex: Exercise, value, ref) -> tuple[bool, str]:
         if slip:
             return False, f"{v:.4g}{unit} is off by {slip}" if slip.startswith("a factor") \
                 else f"{v:.4g}{unit}: {slip}"
-        return False, f"{v:.4g}{unit} is not it (the check accepts {100 * ex.rtol:g} % either side)"
+        return False, f"{v:.4g}{unit} is not it ({_tolerance_text(ex, float(ref))})"
     if ex.kind == "array":
         try:
             a = np.asarray(value, dtype=float)

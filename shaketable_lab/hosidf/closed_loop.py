@@ -209,8 +209,9 @@ class NoiseFloorPrediction:
         Treats :math:`\\bar Y` as circular Gaussian with the true variance and
         Eq. 4 as an independent, scaled :math:`\\chi^2_{2(N-1)}` with the mean
         :meth:`eq4_sigma_m` squared, so the statistic is
-        :math:`F_{2,2(N-1)}/\\rho` with ρ the :attr:`variance_inflation`:
-        the rate is :math:`1 - \\mathrm{cdf}(\\rho F^\\eta)`.  DC (k = 0) is 0.
+        :math:`F_{2,2(N-1)}/\\lambda` with λ the :attr:`variance_inflation`
+        (chapter 6's λ_k; ρ_k is the neighbouring periods' correlation):
+        the rate is :math:`1 - \\mathrm{cdf}(\\lambda F^\\eta)`.  DC (k = 0) is 0.
 
         Parameters
         ----------
