@@ -24,7 +24,8 @@ from . import exercise
 from .ch13 import hidden_optimum
 
 __all__ = ["SEED", "FS_HZ", "DRIFT_M_S", "SATURATION_RUN", "folder", "table", "baseline_file",
-           "noise_floor_rows", "drift_file", "saturation_file", "sweep_files", "sweep", "FIRST_ROUND", "second_round", "truth"]
+           "noise_floor_rows", "drift_file", "saturation_file", "sweep_files", "sweep", "FIRST_ROUND", "second_round", "third_round", "v_vertex",
+           "truth"]
 
 SEED = 13
 """The mystery table (the one of chapter 13's lab)."""
@@ -140,42 +141,115 @@ def truth() -> dict:
 
 # --------------------------------------------------------------------------- exercises
 
-@exercise("14.1", title="The nearest whole period above 3 Hz", unit="Hz", rtol=1e-6,
-          hint="fs/f0 must be a whole number P: take the largest P with fs/P above 3 Hz.")
+@exercise("14.1", title="A whole period near 7 Hz", unit="Hz", rtol=1e-6, tier="design",
+          hint="fs/f0 must be a whole number P: take the largest P with fs/P at or above 7 Hz.",
+          slips={"that f0 lies below 7 Hz: P = fs/f0 must be rounded down, not to the nearest":
+                 lambda: FS_HZ / round(FS_HZ / 7.0)})
 def _whole_f0():
-    return FS_HZ / math.floor(FS_HZ / 3.0)
+    return FS_HZ / math.floor(FS_HZ / 7.0)
 
 
-@exercise("14.2", title="The floor at 40 periods", unit="m", rtol=0.15,
-          hint="The floor is a standard deviation of a mean over N periods: it scales as 1/sqrt(N).")
-def _floor_40():
-    row = next(r for r in noise_floor_rows() if r["periods N"] == 40)
-    return 1e-9 * row["floor (nm)"]
+def _floor_10() -> float:
+    """The measured 10-period noise floor, m."""
+    return 1e-9 * noise_floor_rows()[0]["floor (nm)"]
 
 
-@exercise("14.3", title="Periods for a third of the floor", rtol=0.05,
-          hint="N grows with the square of the factor by which the floor must fall.")
+@exercise("14.2", title="The floor at 160 periods", unit="m", rtol=0.02, tier="understand",
+          hint="The floor is a standard deviation of a mean over N periods.",
+          slips={"that scales with 1/N; a standard deviation of a mean falls as 1/sqrt(N)":
+                 lambda: _floor_10() * _FLOOR_PERIODS[0] / 160})
+def _floor_160():
+    return _floor_10() * math.sqrt(_FLOOR_PERIODS[0] / 160)
+
+
+@exercise("14.3", title="Periods for a third of the floor", rtol=0.05, tier="design",
+          hint="N grows with the square of the factor by which the floor must fall.",
+          slips={"that is linear in the factor; the floor falls only as 1/sqrt(N)":
+                 lambda: _FLOOR_PERIODS[0] * 3.0})
 def _periods_third():
     return math.ceil(_FLOOR_PERIODS[0] * 3.0 ** 2)
 
 
-@exercise("14.4", title="The drift's leak into H_2", unit="m", rtol=0.02,
-          hint="Over one period a ramp s·t minus its mean is a saw tooth; its harmonic k has "
-               "amplitude s·T0/(π k).")
-def _drift_leak():
+def _drift_amplitude(k: int) -> float:
     a = analyze_measurement(read_measurement(drift_file()), f0_hz=1.0)
-    return float(a.analysis.amplitude[2])
+    return float(a.analysis.amplitude[k])
 
 
-@exercise("14.5", title="Samples at the current limit", rtol=0.02,
-          hint="Count the samples with |i| at 15 A over the whole record, as the analysis does.")
+@exercise("14.4", title="The drift's leak into H_6", unit="m", rtol=0.02, tier="understand",
+          hint="Over one period a ramp s·t minus its mean is a saw tooth; its Fourier series gives "
+               "every harmonic.",
+          slips={"that is the leak into H_2; the exercise asks for k = 6": lambda: _drift_amplitude(2)})
+def _drift_leak():
+    return _drift_amplitude(6)
+
+
+@exercise("14.5", title="Clipped samples after the start-up", rtol=0.02, tier="understand",
+          hint="Count the samples with |i| at 15 A after the first period, the part the analysis keeps.",
+          slips={"that counts the whole record, start-up included (the warning's number)":
+                 lambda: float(analyze_measurement(read_measurement(saturation_file()),
+                                                   f0_hz=SATURATION_RUN["f0_hz"], current="i",
+                                                   current_limit_a=15.0).saturation_fraction)})
 def _saturation():
-    a = analyze_measurement(read_measurement(saturation_file()), f0_hz=SATURATION_RUN["f0_hz"],
-                            current="i", current_limit_a=15.0)
-    return float(a.saturation_fraction)
+    rec = read_measurement(saturation_file())
+    i = rec.column("i")[int(round(rec.fs_hz / SATURATION_RUN["f0_hz"])):]
+    return float(np.mean(np.abs(i) >= 15.0 * (1 - 1e-6)))
 
 
-@exercise("14.6", title="FF* after the second round", unit="A", rtol=0.03,
-          hint="Measure the first round's next_ff too, then tune_from_records on all runs.")
-def _ff_second():
-    return float(sweep(second_round()).ff_opt)
+def third_round():
+    """The gains of the third round (the second round's plus its ``next_ff``) and its sweep."""
+    ff = tuple(sorted(set(second_round()) | set(sweep(second_round()).next_ff)))
+    return ff, sweep(ff)
+
+
+def v_vertex(ff_values, costs, *, points: int = 20001) -> float:
+    """The vertex c of the V J = s|FF − c| + b fitted to (FF, J) by least squares, A.
+
+    For each c on a fine grid over the gains the fit is linear in s and b; the c with the
+    smallest residual wins.
+
+    Parameters
+    ----------
+    ff_values, costs : array_like
+        Feedforward gains, A, and their costs.
+    points : int
+        Grid points for c.
+    """
+    ff, cost = np.asarray(ff_values, dtype=float), np.asarray(costs, dtype=float)
+    best_c, best_r = float(ff[0]), math.inf
+    for c in np.linspace(ff.min(), ff.max(), points):
+        design = np.column_stack([np.abs(ff - c), np.ones_like(ff)])
+        coef, *_ = np.linalg.lstsq(design, cost, rcond=None)
+        r = float(np.sum((design @ coef - cost) ** 2))
+        if r < best_r:
+            best_c, best_r = float(c), r
+    return best_c
+
+
+def _v_fit(width_a: float | None) -> float:
+    runs = third_round()[1].runs
+    best = min(runs, key=lambda r: r.cost).ff
+    near = [r for r in runs if width_a is None or abs(r.ff - best) <= width_a + 1e-9]
+    return v_vertex([r.ff for r in near], [r.cost for r in near])
+
+
+@exercise("14.6", title="The V's vertex from the third round", unit="A", rtol=0.005,
+          tier="implement",
+          hint="Fit J = s|FF − c| + b to the runs near the best one: for a fixed c the fit is linear "
+               "least squares; scan c finely and keep the smallest residual.",
+          slips={"that fit uses every run; at FF = 0 and 1 A other harmonics are significant and J "
+                 "is not on the same V": lambda: _v_fit(None),
+                 "that is the best grid point; the V's vertex lies between the points":
+                 lambda: float(third_round()[1].ff_opt)})
+def _ff_vertex():
+    return _v_fit(0.5)
+
+
+@exercise("14.7", title="The largest tolerable drift", unit="m/s", rtol=0.02, tier="design",
+          hint="The saw tooth puts s·T0/(π k) into harmonic k; keep that at k = 2 below the floor.",
+          slips={"that uses the 80-period floor; the specification is the 10-period one":
+                 lambda: 2 * math.pi * 1e-9 * noise_floor_rows()[-1]["floor (nm)"] / 1.0,
+                 "that is the limit for k = 1; the even harmonic k = 2 is the one that betrays drift":
+                 lambda: math.pi * _floor_10() / 1.0})
+def _drift_tolerance():
+    T0 = 1.0
+    return math.pi * 2 * _floor_10() / T0
