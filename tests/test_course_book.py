@@ -85,5 +85,7 @@ def test_the_leak_finder_finds_a_printed_answer():
     texts = {e.id: "" for e in exercises(4)}
     texts[ex.id] = f"the table shows {ref:.3f} A"
     assert [f[0] for f in exercise_leaks.leaks(4, texts)] == [ex.id]
+    texts[ex.id] = f"the table shows {ref * 1e3:.1f} mA"  # the same answer in another unit
+    assert [f[0] for f in exercise_leaks.leaks(4, texts)] == [ex.id]
     texts[ex.id] = f"the table shows {ref * 1.1:.3f} A"
     assert exercise_leaks.leaks(4, texts) == []

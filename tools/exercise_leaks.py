@@ -4,7 +4,8 @@ The reference answer of every number (and array) exercise is formatted the ways 
 prints numbers — fixed point with 0–5 decimals and 2–6 significant digits, with and without
 its sign — and searched, as a whole number, in what a reader sees above the exercise: the
 prose with its quoted numbers, tables, printed outputs and the solutions of earlier exercises.
-Only forms with three or more significant digits are searched ("2.09", "0.955", "178.1"):
+The value is also searched scaled by 10³, 10⁶, 10⁹, 10⁻³ and 100 (the same answer printed in
+mm, µm, nm, as a percentage). Only forms with three or more significant digits are searched ("2.09", "0.955", "178.1"):
 a one- or two-digit number such as "2" or "0.5" occurs on every page for other reasons.
 
 Two sources of "what a reader sees":
@@ -40,13 +41,19 @@ from shaketable_lab.course import CHAPTERS, _answer, exercises  # noqa: E402
 _NUM_MARK = "@@shaketable-num@@"
 
 
+# An answer in metres may be printed in mm, µm or nm, a fraction as a percentage, a current
+# in A as mA: the same digits, scaled by a power of ten.
+UNIT_SCALES = (1.0, 1e3, 1e6, 1e9, 1e-3, 100.0)
+
+
 def printed_forms(value) -> set[str]:
-    """The ways the book could print ``value`` that are specific enough to search for."""
+    """The ways the book could print ``value`` (in its unit or a decimal multiple of it) that
+    are specific enough to search for."""
     v = float(value)
     if v == 0 or not abs(v) < 1e15:
         return set()
     forms = set()
-    for x in (v, abs(v)):
+    for x in {scale * s for scale in UNIT_SCALES for s in (v, abs(v))}:
         forms |= {f"{x:.{n}f}" for n in range(0, 6)}
         forms |= {f"{x:.{n}g}" for n in range(2, 7)}
     keep = set()
