@@ -89,3 +89,16 @@ def test_the_leak_finder_finds_a_printed_answer():
     assert [f[0] for f in exercise_leaks.leaks(4, texts)] == [ex.id]
     texts[ex.id] = f"the table shows {ref * 1.1:.3f} A"
     assert exercise_leaks.leaks(4, texts) == []
+
+
+def test_the_leak_finder_finds_a_printed_set_answer():
+    from shaketable_lab.course import _answer
+
+    ex = next(e for e in exercises() if e.kind == "set")
+    chapter = int(ex.id.split(".")[0])
+    listed = ", ".join(map(str, sorted(_answer(ex.id))))
+    texts = {e.id: "" for e in exercises(chapter)}
+    texts[ex.id] = f"the significant harmonics: {listed}."
+    assert [f[0] for f in exercise_leaks.leaks(chapter, texts)] == [ex.id]
+    texts[ex.id] = f"the significant harmonics: 1, {listed}, 12."  # a longer list is another answer
+    assert exercise_leaks.leaks(chapter, texts) == []

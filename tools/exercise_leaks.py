@@ -5,7 +5,8 @@ prints numbers — fixed point with 0–5 decimals and 2–6 significant digits,
 its sign — and searched, as a whole number, in what a reader sees above the exercise: the
 prose with its quoted numbers, tables, printed outputs and the solutions of earlier exercises.
 The value is also searched scaled by 10³, 10⁶, 10⁹, 10⁻³ and 100 (the same answer printed in
-mm, µm, nm, as a percentage). Only forms with three or more significant digits are searched ("2.09", "0.955", "178.1"):
+mm, µm, nm, as a percentage). A set answer (two or more whole numbers) is searched as the book lists one, "3, 5, 7, 9".
+Only forms with three or more significant digits are searched ("2.09", "0.955", "178.1"):
 a one- or two-digit number such as "2" or "0.5" occurs on every page for other reasons.
 
 Two sources of "what a reader sees":
@@ -139,6 +140,16 @@ def leaks(chapter: int, texts: dict[str, str]) -> list[tuple[str, str, str]]:
 
     found = []
     for ex in exercises(chapter):
+        if ex.kind == "set":
+            ref = sorted(int(k) for k in _answer(ex.id))
+            if len(ref) >= 2:  # a set of one is a number the prose uses for other reasons
+                joined = ", ".join(map(str, ref))
+                m = re.search(r"(?<![\d.,] )(?<![\d.])\{?" + re.escape(joined) + r"\}?(?![\d]|, \d)",
+                              texts[ex.id])
+                if m:
+                    ctx = " ".join(texts[ex.id][max(0, m.start() - 70):m.end() + 20].split())
+                    found.append((ex.id, joined, ctx))
+            continue
         if ex.kind not in ("number", "array"):
             continue
         ref = _answer(ex.id)
