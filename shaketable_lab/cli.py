@@ -162,6 +162,11 @@ def _add_measurement_options(p):
                    help="remove rows that repeat a time stamp (default: refuse them)")
     g.add_argument("--drop", action="append", default=[], metavar="COL",
                    help="ignore a column (a text status column, say); may be repeated")
+    g.add_argument("--decimal", choices=(".", ","), default=None,
+                   help="decimal mark of a text file (default: decided from its first rows)")
+    g.add_argument("--thousands", choices=(".", ",", "none"), default=None,
+                   help="digit-grouping mark of a text file, or none (default: decided from its "
+                        "first rows; a file where both readings stay possible is refused)")
     g = p.add_argument_group("checks")
     g.add_argument("--detrend", choices=("none", "linear"), default="none",
                    help="remove a linear drift from the output before the analysis (default %(default)s)")
@@ -423,8 +428,10 @@ def _real_table_lines(summary: dict) -> list:
 def _read_measured(a, path):
     from .measurements import read_measurement
 
+    thousands = "auto" if a.thousands is None else (None if a.thousands == "none" else a.thousands)
     return read_measurement(path, time=a.time, time_unit=a.time_unit, fs_hz=a.fs,
-                            fill_gaps=a.fill_gaps, dedupe=a.dedupe, drop=a.drop)
+                            fill_gaps=a.fill_gaps, dedupe=a.dedupe, drop=a.drop,
+                            decimal=a.decimal, thousands=thousands)
 
 
 def _analysis_options(a) -> dict:

@@ -161,3 +161,77 @@ def test_an_infinite_value_is_named_plainly(tmp_path):
     with pytest.raises(ValueError, match=r"line 3, column 'y': inf;") as info:
         read_measurement(path)
     assert "np.float64" not in str(info.value)
+
+
+# --- the decimal mark and the digit grouping, decided from the body (issue: thousands separators) ---
+
+def _counts_file(path, sep, decimal, grouping, n=3000, fs=1000.0):
+    """t, r (decimals) and y (encoder counts, grouped): the truth is returned beside the file."""
+    t = np.arange(n) / fs
+    r = 0.02 * np.sin(2 * np.pi * t)
+    counts = np.round(r / 1.55e-6 + 13000).astype(int)
+
+    def dec(x):
+        return f"{x:.6f}".replace(".", decimal)
+
+    def grp(c):
+        return f"{c:,}".replace(",", grouping) if grouping else str(c)
+
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(sep.join(("t", "r", "y")) + "\n")
+        for i in range(n):
+            fh.write(sep.join((dec(t[i]), dec(r[i]), grp(counts[i]))) + "\n")
+    return t, r, counts
+
+
+def test_german_counts_with_dot_grouping_are_thousands(tmp_path):
+    path = tmp_path / "de.csv"
+    _, r, counts = _counts_file(path, ";", ",", ".")
+    m = read_measurement(path)
+    np.testing.assert_array_equal(m.columns["y"], counts)  # 13.081 is 13081 counts, not 13.081
+    np.testing.assert_allclose(m.columns["r"], np.round(r, 6), rtol=0, atol=1e-12)
+    assert "decimal comma" in m.format and "thousands '.'" in m.format
+
+
+def test_english_counts_with_comma_grouping_in_a_tab_file(tmp_path):
+    path = tmp_path / "en.tsv"
+    _, _, counts = _counts_file(path, "\t", ".", ",")
+    m = read_measurement(path)
+    np.testing.assert_array_equal(m.columns["y"], counts)
+    assert "decimal comma" not in m.format and "thousands ','" in m.format
+
+
+def test_a_file_both_readings_fit_is_refused_until_told(tmp_path):
+    path = tmp_path / "amb.csv"
+    with open(path, "w") as fh:
+        fh.write("t_ms;y\n" + "".join(f"{i};{13000 + i:,}\n".replace(",", ".") for i in range(50)))
+    with pytest.raises(ValueError, match=r"'13\.000' reads as 13\.000 \(decimal '\.'\) or as 13000"):
+        read_measurement(path)
+    assert read_measurement(path, thousands=".").columns["y"][1] == 13001.0
+    assert read_measurement(path, thousands=None).columns["y"][1] == pytest.approx(13.001)
+    assert read_measurement(path, decimal=".").columns["y"][1] == pytest.approx(13.001)
+
+
+def test_a_file_mixing_decimal_points_and_commas_is_refused(tmp_path):
+    path = tmp_path / "mixed.csv"
+    path.write_text("t;y\n0,001;1,5\n0,002;1.25\n0,003;1,75\n")
+    with pytest.raises(ValueError, match="mixes decimal points .* and decimal commas"):
+        read_measurement(path)
+
+
+def test_a_first_row_of_zeros_and_quoted_decimal_commas_are_read(tmp_path):
+    zeros = tmp_path / "zeros.csv"
+    zeros.write_text("t;y\n0;0\n" + "".join(f"0,{i:03d};{i},5\n" for i in range(1, 50)))
+    m = read_measurement(zeros)
+    assert m.columns["y"][0] == 0.0 and m.columns["y"][1] == 1.5
+    quoted = tmp_path / "quoted.csv"
+    quoted.write_text("t,y\n" + "".join(f'"0,{i:03d}","{i},25"\n' for i in range(50)))
+    m = read_measurement(quoted)
+    assert m.units == {} and m.columns["y"][0] == 0.25 and m.columns["y"][49] == 49.25
+
+
+def test_the_marks_are_checked_by_name():
+    with pytest.raises(ValueError, match="decimal must be"):
+        read_measurement(__file__, decimal=";")
+    with pytest.raises(ValueError, match="thousands must be"):
+        read_measurement(__file__, thousands=" ")

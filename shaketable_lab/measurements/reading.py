@@ -30,7 +30,8 @@ _TIME_NAME = re.compile(r"(t|time|timestamp)\s*(?:[\(\[]\s*([a-zµμ]+)\s*[\)\]]
 
 def read_measurement(path, *, time: str | None = None, time_unit: str | None = None,
                      fs_hz: float | None = None, fill_gaps: str | None = None,
-                     dedupe: bool = False, drop=(), jitter_limit: float = 0.01) -> Measurement:
+                     dedupe: bool = False, drop=(), jitter_limit: float = 0.01,
+                     decimal: str | None = None, thousands="auto") -> Measurement:
     """Read a measured record (text or MATLAB) and place it on its nominal time grid.
 
     Parameters
@@ -52,6 +53,12 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
         Columns to ignore (a text status column, for instance).
     jitter_limit : float
         Largest accepted deviation of a stamp from the grid, in sample periods (default 0.01).
+    decimal : str or None
+        The decimal mark of a text file, ``"."`` or ``","``; default: decided from the first
+        rows of the body (:func:`~shaketable_lab.measurements.numbers.number_format`).
+    thousands : str or None
+        The digit-grouping mark, ``"."``, ``","`` or None (none); default ``"auto"``: decided
+        with the decimal mark. A file where both readings stay possible is refused.
 
     Returns
     -------
@@ -71,11 +78,16 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
         fs_hz = _validate.positive("fs_hz", fs_hz)
     if fill_gaps not in (None, "interpolate"):
         raise ValueError(f"fill_gaps must be None or 'interpolate', got {fill_gaps!r}")
+    if decimal not in (None, ".", ","):
+        raise ValueError(f"decimal must be '.' or ',' (or None: from the file), got {decimal!r}")
+    if thousands not in ("auto", None, ".", ","):
+        raise ValueError(f"thousands must be 'auto', None, '.' or ',', got {thousands!r}")
     drop = set(drop)
     if path.lower().endswith(".mat"):
         fmt, names, t_raw, data, units, line_of, t_unit, notes = _read_mat(path, time, fs_hz)
     else:
-        fmt, names, t_raw, data, units, line_of, t_unit, notes = _read_text(path, time, fs_hz, drop)
+        fmt, names, t_raw, data, units, line_of, t_unit, notes = _read_text(path, time, fs_hz, drop,
+                                                                            decimal, thousands)
     keep = [j for j, n in enumerate(names) if n not in drop]
     if len(keep) < len(names):
         names, data = [names[j] for j in keep], np.asfortranarray(data[:, keep])
@@ -174,6 +186,12 @@ def _is_number(text: str, decimal: str) -> bool:
     return True
 
 
+def _looks_numeric(text: str) -> bool:
+    """A field that is a number in some notation (quoted, decimal point or comma, grouped)."""
+    s = text.strip().strip('"').strip()
+    return any(_is_number(s.replace(g, ""), d) for d, g in ((".", ""), (",", ""), (",", "."), (".", ",")))
+
+
 _HEAD_BYTES = 1 << 16  # the header region is read and decoded here; the body goes to the parser
 MAX_COLUMNS = 1000
 """Most columns a text export may have (a record holds a handful; 10^5 columns of 5 rows took a
@@ -221,8 +239,10 @@ def _head_lines(path):
     return lines, encoding, notes
 
 
-def _read_text(path, time, fs_hz, drop):
+def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="auto"):
     import pandas as pd
+
+    from .numbers import number_format, sample_body
 
     lines, encoding, notes = _head_lines(path)
     if not lines:
@@ -261,7 +281,7 @@ def _read_text(path, time, fs_hz, drop):
             fields = _split_header(first, sep)
         except ValueError as exc:
             raise ValueError(f"{path}: line {lines[1][0]}: {exc}") from None
-        if len(fields) == len(names) and not any(_is_number(f, decimal) for f in fields if f):
+        if len(fields) == len(names) and not any(_looks_numeric(f) for f in fields if f):
             units = {n: f.strip("[]()") for n, f in zip(names, fields)}
             decimal = _sniff(header, lines[2][1] if len(lines) > 2 else "")[1]
             body_start = lines[1][2]
@@ -274,10 +294,15 @@ def _read_text(path, time, fs_hz, drop):
     line_of = _LineNumbers(path, body_start, data_first_no)
     j_time = _pick_time(names, time, path, header_no)
     others = [j for j in range(len(names)) if j != j_time]
+    nf = number_format(sample_body(path, body_start, encoding), sep, path=path,
+                       first_line=data_first_no, decimal=decimal_given,
+                       thousands=None if thousands_given == "auto" else thousands_given,
+                       thousands_given=thousands_given != "auto")
+    decimal, thousands = nf.decimal, nf.thousands
     desc = {",": "','", ";": "';'", "\t": "tab", None: "whitespace"}[sep]
-    fmt = f"text ({desc}{', decimal comma' if decimal == ',' else ''})"
+    fmt = f"text ({desc}{', ' + nf.describe() if nf.describe() else ''})"
     fast = None
-    if sep is not None and decimal == "." and encoding == "utf-8":
+    if sep is not None and decimal == "." and thousands is None and encoding == "utf-8":
         fast = _read_pyarrow(path, body_start, sep, len(names), j_time,
                              [j for j in others if names[j] in drop])
     if fast is not None:
@@ -289,7 +314,8 @@ def _read_text(path, time, fs_hz, drop):
             with open(path, "rb") as fh:
                 fh.seek(body_start)
                 frame = pd.read_csv(fh, sep=r"\s+" if sep is None else sep, header=None,
-                                    decimal=decimal, quotechar='"', skip_blank_lines=True,
+                                    decimal=decimal, thousands=thousands, quotechar='"',
+                                    skip_blank_lines=True,
                                     engine="c", encoding=encoding, skipinitialspace=True,
                                     on_bad_lines="error", low_memory=False)
         except UnicodeDecodeError:
@@ -320,7 +346,12 @@ def _read_text(path, time, fs_hz, drop):
             continue
         col = frame[n]
         if col.dtype.kind not in "fiub":
-            values = pd.to_numeric(col, errors="coerce")
+            text = col.astype(str).str.strip().str.strip('"').str.strip()
+            if thousands:
+                text = text.str.replace(thousands, "", regex=False)
+            if decimal != ".":
+                text = text.str.replace(decimal, ".", regex=False)
+            values = pd.to_numeric(text.where(col.notna()), errors="coerce")
             bad = values.isna() & col.notna()
             if bad.any():
                 i = int(np.argmax(bad.to_numpy()))

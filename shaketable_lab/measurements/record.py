@@ -35,7 +35,7 @@ class Measurement:
     path : str
         The file.
     format : str
-        What was read, e.g. ``"text (';', decimal ',')"`` or ``"MATLAB To File"``.
+        What was read, e.g. ``"text (';', decimal comma, thousands '.')"`` or ``"MATLAB To File"``.
     time_column : str or None
         The time column used (None: the grid came from ``fs_hz``).
     time_unit : str
