@@ -441,3 +441,15 @@ def test_a_nearly_whole_ratio_runs_the_least_squares_fit(tmp_path):
     amp = np.abs(res.analysis.Y)
     assert amp[2] < 1e-7
     assert amp[3] == pytest.approx(1e-4, rel=1e-3)
+
+
+def test_a_decimal_comma_in_a_name_or_a_manifest_is_read_never_truncated(tmp_path):
+    from shaketable_lab.measurements.sweep import ff_from_name, read_manifest
+
+    assert ff_from_name("run_ff_1,5.csv", "run_ff_{ff}*.csv") == 1.5  # was read as 1
+    assert ff_from_name("run_ff_0,5_take2.csv", "run_ff_{ff}*.csv") == 0.5
+    with pytest.raises(ValueError, match="would cut a number"):
+        ff_from_name("run_ff_1.5.2.csv", "run_ff_{ff}*.csv")
+    manifest = tmp_path / "runs.csv"
+    manifest.write_text("file;ff\na.csv;0,5\nb.csv;1,5\nc.csv;2\n", encoding="utf-8")
+    assert [ff for _, ff in read_manifest(manifest)] == [0.5, 1.5, 2.0]

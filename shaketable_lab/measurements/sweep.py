@@ -213,7 +213,9 @@ def ff_from_name(path, pattern: str) -> float:
     path : str
         File path (its base name is matched).
     pattern : str
-        For example ``run_ff_{ff}.csv``; ``2p5`` and ``2_5`` read as 2.5.
+        For example ``run_ff_{ff}.csv``; ``2p5``, ``2_5`` and ``2,5`` read as 2.5. A name
+        whose FF a ``*`` after ``{ff}`` would cut (``run_ff_{ff}*.csv`` over ``run_ff_1.5.2.csv``)
+        is refused, never truncated.
 
     Examples
     --------
@@ -222,18 +224,26 @@ def ff_from_name(path, pattern: str) -> float:
     """
     if "{ff}" not in pattern:
         raise ValueError(f"the pattern must hold {{ff}}, got {pattern!r}")
-    regex = re.escape(pattern).replace(r"\{ff\}", r"(?P<ff>[-+]?\d+(?:[.p_]\d*)?(?:[eE][-+]?\d+)?)")
+    regex = re.escape(pattern).replace(r"\{ff\}", r"(?P<ff>[-+]?\d+(?:[.,p_]\d*)?(?:[eE][-+]?\d+)?)")
     regex = regex.replace(r"\*", ".*")
-    m = re.fullmatch(regex, os.path.basename(str(path)))
+    name = os.path.basename(str(path))
+    m = re.fullmatch(regex, name)
     if not m:
         raise ValueError(f"{path}: the name does not match the pattern {pattern!r}")
     text = m.group("ff")
-    return _checked_ff(float(text.replace("p", ".").replace("_", ".")),
+    rest = name[m.end("ff"):]
+    if re.match(r"[.,p_]?\d", rest) or re.search(r"[.,p_]$", text):
+        raise ValueError(f"{path}: the FF in the name reads as {_short(text)!r} followed by "
+                         f"{_short(rest[:8])!r}: the pattern {pattern!r} would cut a number; put the "
+                         "FF between fixed parts of the name (run_ff_{ff}_take.csv)")
+    return _checked_ff(float(re.sub(r"[,p_]", ".", text)),
                        f"{path}: the FF {_short(text)!r} in the name")
 
 
 def read_manifest(path) -> list:
     """``(file, ff)`` pairs from a CSV with columns ``file`` and ``ff`` (paths relative to it).
+
+    A ``;`` or tab manifest may write FF with a decimal comma (``1,5``).
 
     Parameters
     ----------
@@ -245,7 +255,10 @@ def read_manifest(path) -> list:
 
     path = check_input_file(str(path), "a manifest file (a CSV with columns file,ff)")
     with open(path, newline="", encoding="utf-8-sig") as fh:
-        rows = list(csv.DictReader(fh))
+        text = fh.read()
+    header = text.split("\n", 1)[0]
+    sep = ";" if ";" in header and "," not in header else ("\t" if "\t" in header else ",")
+    rows = list(csv.DictReader(text.splitlines(), delimiter=sep))
     if not rows or not {"file", "ff"} <= {k.strip().lower() for k in rows[0]}:
         raise ValueError(f"{path}: a manifest needs a header with the columns file and ff")
     folder = os.path.dirname(path)
@@ -253,7 +266,7 @@ def read_manifest(path) -> list:
     for n, row in enumerate(rows, start=2):
         row = {k.strip().lower(): (v or "").strip() for k, v in row.items()}
         try:
-            ff = float(row["ff"])
+            ff = float(row["ff"].replace(",", ".") if sep != "," else row["ff"])
         except ValueError:
             raise ValueError(f"{path}: line {n}, column 'ff': {_short(row['ff'])!r} is not a "
                              "number") from None
