@@ -143,7 +143,13 @@ def _add_measurement_options(p):
     p.add_argument("--output", default="y", metavar="COL",
                    help="output column by name or position (default %(default)s)")
     p.add_argument("--scale", type=float, default=1.0, metavar="FACTOR",
-                   help="factor on the output column, e.g. 0.001 for mm (default %(default)s)")
+                   help="factor on the output column, e.g. 0.001 for mm; the same as "
+                        "--output-scale (default %(default)s)")
+    p.add_argument("--input-scale", type=float, default=None, metavar="FACTOR",
+                   help="factor on the input column (default: from its unit in a units row or "
+                        "its name, pos_mm or r [mm]; else 1)")
+    p.add_argument("--output-scale", type=float, default=None, metavar="FACTOR",
+                   help="factor on the output column (default: from its unit, as for the input)")
     p.add_argument("--harmonics", type=int, default=10, metavar="K", help="highest harmonic (default %(default)s)")
     p.add_argument("--eta", type=float, default=0.95, help="confidence level of Eq. 8 (default %(default)s)")
     p.add_argument("--skip-periods", type=int, default=1, metavar="N",
@@ -444,7 +450,8 @@ def _analysis_options(a) -> dict:
     return dict(f0_hz=a.f0, input=a.input, output=a.output, harmonics=a.harmonics,
                 skip_periods=a.skip_periods, eta=a.eta, method=a.method, scale=a.scale,
                 detrend=None if a.detrend == "none" else a.detrend, current=a.current,
-                current_limit_a=a.current_limit)
+                current_limit_a=a.current_limit, input_scale=a.input_scale,
+                output_scale=a.output_scale)
 
 
 def _cmd_analyze(a, out, err):
@@ -464,6 +471,10 @@ def _cmd_analyze(a, out, err):
               f"(input at {res.f0_estimated_hz:.6g} Hz), estimator {res.estimator}\n")
     for note in rec.notes:
         out.write(f"  read: {note}\n")
+    for role, sc in res.scaling.items():
+        if sc["factor"] != 1.0:
+            unit = f"{sc['unit']} → m, " if sc["unit"] else ""
+            out.write(f"  {role} {sc['column']!r}: {unit}×{sc['factor']:g} ({sc['from']})\n")
     out.write(f"window: t = {res.t_start_s:.6g} s, {an.n_periods} periods after skipping "
               f"{a.skip_periods}, {res.samples_used} samples; η = {a.eta:g}, "
               f"threshold F = {an.threshold:.4g}\n")
@@ -790,7 +801,8 @@ _OPTION_OF = {"fs_hz": "--fs", "f0_hz": "--f0", "noise_m": "--noise", "ff_gain":
               "delay_samples": "--delay-samples", "bristle_stiffness_a_per_m": "--sigma0",
               "bristle_damping_a_s_per_m": "--sigma1", "repeat": "--repeat",
               "ilc_iterations": "--ilc-iterations", "time_scale": "--time-scale",
-              "scale": "--scale", "damping": "--damping", "dt_s": "--dt",
+              "scale": "--scale", "input_scale": "--input-scale", "output_scale": "--output-scale",
+              "damping": "--damping", "dt_s": "--dt",
               "duration_s": "--duration", "pga_g": "--pga", "stroke_m": "--stroke"}
 
 _EXPERIMENT_OPTION_OF = {**_OPTION_OF, "fs_hz": "the mystery table's sample rate"}

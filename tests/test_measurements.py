@@ -453,3 +453,48 @@ def test_a_decimal_comma_in_a_name_or_a_manifest_is_read_never_truncated(tmp_pat
     manifest = tmp_path / "runs.csv"
     manifest.write_text("file;ff\na.csv;0,5\nb.csv;1,5\nc.csv;2\n", encoding="utf-8")
     assert [ff for _, ff in read_manifest(manifest)] == [0.5, 1.5, 2.0]
+
+
+def _mm_files(tmp_path):
+    fs, n = 1000, 5000
+    t = np.arange(n) / fs
+    r = 0.05 * np.sin(2 * np.pi * t)
+    y = r + 2e-4 * np.sin(3 * 2 * np.pi * t)
+    files = {}
+    for name, header, units_row in (("row", "t,r,y", "s,mm,mm\n"), ("name", "t,ref_mm,pos_mm", ""),
+                                    ("none", "t,r,y", "")):
+        path = tmp_path / f"{name}.csv"
+        with open(path, "w") as fh:
+            fh.write(header + "\n" + units_row)
+            fh.writelines(f"{t[i]:.6f},{1e3 * r[i]:.9g},{1e3 * y[i]:.9g}\n" for i in range(n))
+        files[name] = path
+    return files
+
+
+def test_lengths_in_mm_are_converted_from_the_units_row_or_the_name(tmp_path):
+    from shaketable_lab.measurements import analyze_measurement, read_measurement
+
+    files = _mm_files(tmp_path)
+    for key, cols in (("row", ("r", "y")), ("name", ("ref_mm", "pos_mm"))):
+        res = analyze_measurement(read_measurement(files[key]), f0_hz=1.0, input=cols[0], output=cols[1])
+        a = res.analysis
+        assert a.amplitude[3] == pytest.approx(2e-4, rel=1e-6)  # metres, not mm
+        assert abs(a.H[1]) == pytest.approx(1.0, rel=1e-6)
+        assert abs(a.H[3]) == pytest.approx(2e-4 / 0.05 ** 3, rel=1e-5)  # H_3 = Y_3/U^3 in SI
+        assert res.scaling["output"]["unit"] == "mm" and res.scaling["output"]["factor"] == 1e-3
+        assert not [w for w in res.warnings if w["kind"] == "units"]
+
+
+def test_a_unit_mix_up_is_warned_and_both_scales_can_be_given(tmp_path):
+    from shaketable_lab.measurements import analyze_measurement, read_measurement
+
+    m = read_measurement(_mm_files(tmp_path)["none"])
+    only_output = analyze_measurement(m, f0_hz=1.0, scale=1e-3)  # H_1 = 0.001
+    assert any(w["kind"] == "units" and "|H_1| = 0.001" in w["message"] for w in only_output.warnings)
+    no_unit = analyze_measurement(m, f0_hz=1.0)  # nothing says mm: read as it is, and said so
+    assert no_unit.scaling["input"] == {"column": "r", "unit": None, "factor": 1.0, "from": "none"}
+    both = analyze_measurement(m, f0_hz=1.0, input_scale=1e-3, output_scale=1e-3)
+    assert abs(both.analysis.H[3]) == pytest.approx(2e-4 / 0.05 ** 3, rel=1e-5)
+    assert not [w for w in both.warnings if w["kind"] == "units"]
+    with pytest.raises(ValueError, match="give one of scale and output_scale"):
+        analyze_measurement(m, f0_hz=1.0, scale=1e-3, output_scale=1e-3)

@@ -8,8 +8,9 @@ saturation; :class:`MeasuredAnalysis` holds the result.
 
 from __future__ import annotations
 
+import re
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -21,7 +22,43 @@ from .record import Measurement
 if TYPE_CHECKING:  # annotations only (hosidf is imported on use)
     from ..hosidf import HarmonicAnalysis
 
-__all__ = ["MeasuredAnalysis", "analyze_measurement"]
+__all__ = ["MeasuredAnalysis", "analyze_measurement", "LENGTH_UNITS", "length_unit"]
+
+LENGTH_UNITS = {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6, "µm": 1e-6, "μm": 1e-6,
+                "nm": 1e-9, "in": 0.0254}
+"""Length units a units row or a column name may give, with their factor to metres."""
+
+_NAME_UNIT = re.compile(r"(?:[_ ]|\s*[\(\[])(m|cm|mm|um|µm|μm|nm|in)[\)\]]?\s*$", re.IGNORECASE)
+H1_RANGE = (0.2, 5.0)
+"""|H_1| of a position over a position outside this range is warned about (a unit mix-up)."""
+
+
+def length_unit(measurement: Measurement, column: str):
+    """The length unit of a column, from the units row or the name (``pos_mm``, ``y [mm]``).
+
+    Parameters
+    ----------
+    measurement : Measurement
+    column : str
+        A resolved column name.
+
+    Returns
+    -------
+    tuple
+        ``(unit, factor to metres, where it was found)``, or ``(None, 1.0, None)``.
+    """
+    unit = (measurement.units or {}).get(column)
+    if unit is not None:
+        u = unit.strip().strip("[]()").strip()
+        key = u if u in LENGTH_UNITS else u.lower()
+        if key in LENGTH_UNITS:
+            return key, LENGTH_UNITS[key], "units row"
+        return None, 1.0, None
+    m = _NAME_UNIT.search(column)
+    if m:
+        key = m.group(1) if m.group(1) in LENGTH_UNITS else m.group(1).lower()
+        return key, LENGTH_UNITS[key], "column name"
+    return None, 1.0, None
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,6 +101,9 @@ class MeasuredAnalysis:
         Samples in the analysed window.
     detrended : bool
         Whether a linear trend was removed from the output.
+    scaling : dict
+        For ``"input"`` and ``"output"``: the column's ``unit``, the ``factor`` applied and
+        where it came from (``"units row"``, ``"column name"``, an option, or ``"none"``).
     warnings : tuple of dict
         ``{"kind", "message"}`` for each warning.
     """
@@ -87,6 +127,7 @@ class MeasuredAnalysis:
     samples_used: int
     detrended: bool
     warnings: tuple[dict[str, str], ...]
+    scaling: dict = field(default_factory=dict)
 
     def as_dict(self) -> dict:
         """JSON-ready summary (the keys of ``shaketable-lab analyze --json``)."""
@@ -117,6 +158,7 @@ class MeasuredAnalysis:
             "harmonics": rows, "cost": self.cost, "harmonics_in_cost": list(self.in_cost),
             "n_harmonics_in_cost": len(self.in_cost),
             "warnings": [dict(w) for w in self.warnings],
+            "scaling": {k: dict(v) for k, v in self.scaling.items()},
             "units": {"f0_hz": "Hz", "fs_hz": "Hz", "f0_estimated_hz": "Hz", "t_start_s": "s",
                       "duration_s": "s", "amplitude": "output units (m)",
                       "dc": "output units (m)", "noise_floor": "output units (m)",
@@ -131,7 +173,8 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
                         output: str = "y", harmonics: int = 10, skip_periods: int = 1,
                         eta: float = 0.95, method: str = "paper", scale: float = 1.0,
                         detrend: str | None = None, current: str | None = None,
-                        current_limit_a: float | None = None) -> MeasuredAnalysis:
+                        current_limit_a: float | None = None, input_scale: float | None = None,
+                        output_scale: float | None = None) -> MeasuredAnalysis:
     """HOSIDFs, cost and warnings of a measured record.
 
     Parameters
@@ -151,7 +194,11 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
     method : str
         Cost: ``paper`` (Eq. 7), ``sum`` or ``distortion``.
     scale : float
-        Factor applied to the output (for example 1e-3 for a position in mm).
+        Factor applied to the output (for example 1e-3 for a position in mm); the same as
+        ``output_scale`` (give one of the two).
+    input_scale, output_scale : float or None
+        Factors applied to the input and to the output. Default: the column's length unit
+        from the units row or its name (``mm`` gives 1e-3, :func:`length_unit`), else 1.
     detrend : str or None
         ``"linear"`` removes a straight line from the output first.
     current : str or None
@@ -197,7 +244,24 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
         raise ValueError(f"harmonics {K} at f0 {f0_hz:g} Hz reaches the Nyquist limit "
                          f"fs/2 = {fs / 2:.6g} Hz of {m.path}: K·f0 must stay below it")
     in_name, out_name = m.resolve(input), m.resolve(output)
-    u = m.columns[in_name]
+    if output_scale is not None and scale != 1.0:
+        raise _validate.ParameterError("give one of {0} and {1}, not both", "scale", "output_scale")
+    scaling = {}
+    for role, name, given, option in (("input", in_name, input_scale, "input_scale"),
+                                      ("output", out_name, output_scale if output_scale is not None
+                                       else (scale if scale != 1.0 else None),
+                                       "output_scale" if output_scale is not None else "scale")):
+        unit, factor, source = length_unit(m, name)
+        if given is not None:
+            given = _validate.finite(option, given)
+            if given == 0:
+                raise _validate.ParameterError("{0} must not be 0", option)
+            factor, source = float(given), option
+        scaling[role] = {"column": name, "unit": unit, "factor": float(factor),
+                         "from": source or "none"}
+    u = m.columns[in_name] if scaling["input"]["factor"] == 1.0 else \
+        m.columns[in_name] * scaling["input"]["factor"]
+    scale = scaling["output"]["factor"]
     y = m.columns[out_name] if scale == 1.0 else m.columns[out_name] * scale
     for name, column, values in (("input", in_name, u), ("output", out_name, y)):
         peak = float(np.max(np.abs(values))) if values.size else 0.0
@@ -300,6 +364,14 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
         warn("no_motion", f"the output {out_name!r} has a fundamental of {y1:.3g}, "
              f"{100 * y1 / u1:.3g} % of the input's {u1:.3g}: if both are positions, the stage "
              "hardly moves (friction beyond the drive?) and the harmonics mean little")
+    h1 = y1 / u1 if u1 > 0 else float("inf")
+    if y1 >= MIN_MOTION_RATIO * u1 and not H1_RANGE[0] <= h1 <= H1_RANGE[1]:
+        units = {r: scaling[r]["unit"] or "no unit given" for r in ("input", "output")}
+        warn("units", f"|H_1| = {h1:.4g}: the output {out_name!r} ({units['output']}, ×"
+             f"{scaling['output']['factor']:g}) over the input {in_name!r} ({units['input']}, ×"
+             f"{scaling['input']['factor']:g}); a table tracking its reference gives about 1, so "
+             "the two are probably not in the same unit: give a units row or --input-scale / "
+             "--output-scale")
     cost = float(hosidf_cost(analysis, method=method))
     if method == "paper":
         in_cost = tuple(int(k) for k in np.nonzero(analysis.significant[2:])[0] + 2)
@@ -314,4 +386,4 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
              "less into higher harmonics; remove it with --detrend linear")
     return MeasuredAnalysis(analysis, m, in_name, out_name, estimator, method, cost, in_cost,
                             f_est, resolution, dc_in, amp_in, distortion, drift, sat, t_start,
-                            used, detrended, tuple(found))
+                            used, detrended, tuple(found), scaling)
