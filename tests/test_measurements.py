@@ -2,6 +2,7 @@
 
 import io
 import json
+import re
 
 import numpy as np
 import pytest
@@ -498,3 +499,53 @@ def test_a_unit_mix_up_is_warned_and_both_scales_can_be_given(tmp_path):
     assert not [w for w in both.warnings if w["kind"] == "units"]
     with pytest.raises(ValueError, match="give one of scale and output_scale"):
         analyze_measurement(m, f0_hz=1.0, scale=1e-3, output_scale=1e-3)
+
+
+def _settling_record(tmp_path, name, tau_s, duration_s=30.0, seed=1):
+    from shaketable_lab import simulate
+
+    run = simulate(duration_s=duration_s, noise_m=1e-5, seed=seed)
+    y = run.y + (1e-3 * np.exp(-run.t / tau_s) if tau_s else 0.0)
+    path = tmp_path / f"{name}.csv"
+    np.savetxt(path, np.column_stack([run.t, run.r, y]), delimiter=",", header="t,r,y",
+               comments="", fmt="%.10g")
+    return path
+
+
+def test_a_settling_output_is_not_steady_and_the_suggested_skip_settles_it(tmp_path):
+    """A 1 mm offset decaying with tau = 1.5 s halves J and makes every harmonic significant
+    when analysed from the second period; the warning's suggested skip gives the clean J."""
+    from shaketable_lab.measurements import analyze_measurement, read_measurement
+
+    clean_record = read_measurement(_settling_record(tmp_path, "clean", None))
+    clean = analyze_measurement(clean_record, f0_hz=1.0)
+    m = read_measurement(_settling_record(tmp_path, "settling", 1.5))
+    first = analyze_measurement(m, f0_hz=1.0)
+    assert abs(first.cost / clean.cost - 1) > 0.2  # the confident wrong number this check exists for
+    warned = [w["message"] for w in first.warnings if w["kind"] == "not_steady"]
+    assert warned, first.warnings
+    skip = int(re.search(r"--skip-periods (\d+)", warned[0]).group(1))
+    settled = analyze_measurement(m, f0_hz=1.0, skip_periods=skip)
+    clean_same = analyze_measurement(clean_record, f0_hz=1.0, skip_periods=skip)
+    assert not [w for w in settled.warnings if w["kind"] == "not_steady"]
+    assert settled.cost == pytest.approx(clean_same.cost, rel=0.01)
+    assert settled.in_cost == clean_same.in_cost
+
+
+def test_a_record_too_short_to_settle_says_so(tmp_path):
+    from shaketable_lab.measurements import analyze_measurement, read_measurement
+
+    m = read_measurement(_settling_record(tmp_path, "short", 1.5, duration_s=12.0))
+    res = analyze_measurement(m, f0_hz=1.0)
+    assert any(w["kind"] == "not_steady" and "too short" in w["message"] for w in res.warnings)
+
+
+def test_steady_records_raise_no_steady_state_warning(tmp_path):
+    """False alarms: none over 12 steady records (the threshold sits above the largest
+    distance measured on 280, see STEADY_RATIO)."""
+    from shaketable_lab.measurements import analyze_measurement, read_measurement
+
+    for seed in range(12):
+        path = _settling_record(tmp_path, f"steady{seed}", None, duration_s=12.0, seed=100 + seed)
+        res = analyze_measurement(read_measurement(path), f0_hz=1.0)
+        assert not [w for w in res.warnings if w["kind"] == "not_steady"], seed

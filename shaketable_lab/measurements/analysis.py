@@ -22,7 +22,7 @@ from .record import Measurement
 if TYPE_CHECKING:  # annotations only (hosidf is imported on use)
     from ..hosidf import HarmonicAnalysis
 
-__all__ = ["MeasuredAnalysis", "analyze_measurement", "LENGTH_UNITS", "length_unit"]
+__all__ = ["MeasuredAnalysis", "analyze_measurement", "LENGTH_UNITS", "length_unit", "steady_state"]
 
 LENGTH_UNITS = {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6, "µm": 1e-6, "μm": 1e-6,
                 "nm": 1e-9, "in": 0.0254}
@@ -31,6 +31,72 @@ LENGTH_UNITS = {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6, "µm": 1e-6, "μm"
 _NAME_UNIT = re.compile(r"(?:[_ ]|\s*[\(\[])(m|cm|mm|um|µm|μm|nm|in)[\)\]]?\s*$", re.IGNORECASE)
 H1_RANGE = (0.2, 5.0)
 """|H_1| of a position over a position outside this range is warned about (a unit mix-up)."""
+
+
+STEADY_RATIO = 4.5
+"""A first analysed period whose harmonics lie farther than this many late-period standard
+deviations from the late periods' mean (and more than :data:`STEADY_FLOOR` of the fundamental
+away) is still settling. Measured on 280 steady simulated records (the paper's loop, ±10 µm
+and ±0.1 mm of noise, FF 0 and 2 A, 12 s, distinct seeds): the largest such distance was 3.55,
+the 99th percentile 3.05."""
+SETTLED_RATIO = 0.3
+"""The distance a transient's decay is extrapolated down to when the periods to skip are
+suggested (well inside the scatter, so that it no longer biases the HOSIDFs)."""
+STEADY_FLOOR = 1e-6
+
+
+def _settling(Y, fundamental):
+    """Per period: how far its harmonics (k >= 1) lie from the steady state of the last half of
+    the periods, in the late periods' standard deviations (the largest over two harmonics)."""
+    N = Y.shape[0]
+    late = Y[N - max(N // 2, 3):]
+    ref = late.mean(axis=0)
+    sd = late.std(axis=0, ddof=1) + STEADY_FLOOR * fundamental
+    ratio = np.abs(Y - ref) / sd
+    # the second largest over the harmonics: one harmonic alone beyond the limit is noise's tail
+    return np.sort(ratio, axis=1)[:, -2] if Y.shape[1] >= 2 else ratio[:, 0]
+
+
+def steady_state(output_periods, fundamental: float):
+    """Whether the first analysed periods have settled to the state of the later ones.
+
+    A transient (an offset decaying, a table warming up) shows as early periods whose
+    harmonics lie far from the later periods' mean, measured in the later periods' own scatter.
+
+    Parameters
+    ----------
+    output_periods : numpy.ndarray
+        Per-period spectra, shape (N, K+1).
+    fundamental : float
+        |Y_1|, for the floor below which a difference is round-off.
+
+    Returns
+    -------
+    tuple
+        ``(steady, how far the first period lies in late standard deviations, periods to skip
+        further)``; the last is None when even the first half of the window has not settled.
+    """
+    Yn = np.asarray(output_periods)[:, 1:]
+    if Yn.shape[0] < 6 or Yn.shape[1] < 2:
+        return True, 0.0, 0
+    ratio = _settling(Yn, fundamental)
+    first = float(ratio[0])
+    if first <= STEADY_RATIO:
+        return True, first, 0
+    # the transient decays about geometrically: fit its decay over the periods still above the
+    # scatter and extrapolate it down to SETTLED_RATIO
+    above = np.nonzero(ratio > 2.0)[0]
+    run = above[: int(np.argmax(np.diff(np.r_[above, above[-1] + 2]) > 1)) + 1]
+    if run.size >= 2:
+        slope, intercept = np.polyfit(run, np.log(ratio[run]), 1)
+    else:
+        slope, intercept = -np.log(STEADY_RATIO), np.log(first)
+    if slope >= 0:
+        return False, first, None
+    extra = int(np.ceil((np.log(SETTLED_RATIO) - intercept) / slope))
+    if Yn.shape[0] - extra < 6:
+        return False, first, None
+    return False, first, max(extra, 1)
 
 
 def length_unit(measurement: Measurement, column: str):
@@ -364,6 +430,14 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
         warn("no_motion", f"the output {out_name!r} has a fundamental of {y1:.3g}, "
              f"{100 * y1 / u1:.3g} % of the input's {u1:.3g}: if both are positions, the stage "
              "hardly moves (friction beyond the drive?) and the harmonics mean little")
+    steady, how_far, extra = steady_state(analysis.output_periods, y1)
+    if not steady:
+        where = (f"skip {skip_periods + extra} periods (--skip-periods {skip_periods + extra}), "
+                 f"which leaves {N - extra} settled ones" if extra is not None else
+                 "the record is too short for it to settle: record longer, or start later")
+        warn("not_steady", f"the record is not in steady state: the harmonics of {out_name!r} in "
+             f"the first analysed period lie {how_far:.3g} standard deviations from those of the "
+             f"later periods (a transient still settling); {where}")
     h1 = y1 / u1 if u1 > 0 else float("inf")
     if y1 >= MIN_MOTION_RATIO * u1 and not H1_RANGE[0] <= h1 <= H1_RANGE[1]:
         units = {r: scaling[r]["unit"] or "no unit given" for r in ("input", "output")}
