@@ -21,12 +21,25 @@ from . import exercise
 __all__: list[str] = []
 
 
+def _simulated_onset_25hz():
+    """The first Coulomb level of the chapter's 2.60 … 2.72 A sweep with a stuck interval at 2.5 Hz, 4 cm."""
+    rows = theory.stick_table([2.60, 2.62, 2.64, 2.66, 2.68, 2.70, 2.72], amplitude_m=0.04, f0_hz=2.5)
+    return float(next(r["F_c (A)"] for r in rows if r["stick simulated (ms)"] > 0))
+
+
 @exercise("4.1", title="Stick threshold at 2.5 Hz, 4 cm", unit="A", rtol=0.025, tier="understand",
           hint="At the instant the velocity reaches zero the drive is about F_c − K_f·A·ω²; "
                "static friction holds it only while |i| ≤ F_c. Mind ω = 2π·f0.",
           slips={"that is K_f·A·ω0², the whole drive step; the threshold is where the drive at "
                  "the stop just reaches −F_c":
-                 lambda: 2.0 * theory.stick_threshold_a(amplitude_m=0.04, f0_hz=2.5)})
+                 lambda: 2.0 * theory.stick_threshold_a(amplitude_m=0.04, f0_hz=2.5),
+                 "that includes |T(jω0)|, the refined threshold (the simulator's onset lies close "
+                 "to it); the exercise asks for the first-order formula ½K_f·A·ω0²":
+                 lambda: theory.stick_threshold_a(amplitude_m=0.04, f0_hz=2.5)
+                 * abs(theory.tracking_response(2.5)),
+                 "that is the simulator's onset of visible sticking (or, close to it, the refined "
+                 "threshold with |T(jω0)|); the exercise asks for the first-order formula "
+                 "½K_f·A·ω0²": lambda: _simulated_onset_25hz()})
 def _stick_threshold():
     return theory.stick_threshold_a(amplitude_m=0.04, f0_hz=2.5)
 
@@ -48,7 +61,7 @@ def _stick_current_25():
     return theory.stick_current_a(coulomb_a=2.5)
 
 
-@exercise("4.4", title="The smallest FF that stops the sticking", unit="A", rtol=0.02, tier="design",
+@exercise("4.4", title="The smallest FF that stops the sticking", unit="A", rtol=0.005, tier="design",
           hint="What does FF·sgn(ṙ) do to the drive at the instant the stage stops? "
                "Then apply the stick condition |i| ≤ F_c to that drive.")
 def _no_stick_ff():
@@ -92,7 +105,7 @@ def _stick_time_ff():
     return 1e3 * theory.stick_time_s(coulomb_a=2.0, ff_gain=0.4)
 
 
-@exercise("4.9", title="Stuck intervals of your loop at F_c = 3.5 A", unit="samples", atol=0.5,
+@exercise("4.9", title="Stuck intervals of your loop at F_c = 3.5 A", unit="samples", atol=0.01,
           rtol=0.0, tier="implement",
           hint="Run your own closed loop with your exact step for one period and count the "
                "intervals over which the position does not change at all — start included.")

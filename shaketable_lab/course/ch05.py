@@ -18,12 +18,19 @@ def _sign_h3():
     return float(abs(theory.sign_hosidf(0.5, 3)[3]))
 
 
-@exercise("5.2", title="Which harmonics vanish", kind="set", tier="understand",
-          hint="Look at k = 0 too. Which symmetry does y(t + T/2) = −y(t) impose on the bins?")
-def _zero_harmonics():
-    analysis = analyze_simulation(simulate(), harmonics=10)
+def _vanishing_bins(**settings):
+    """The bins k = 0…10 of the noise-free position below 1e-9 times the fundamental."""
+    analysis = analyze_simulation(simulate(**settings), harmonics=10)
     amp = analysis.amplitude
     return {int(k) for k in np.flatnonzero(amp < 1e-9 * amp[1])}
+
+
+@exercise("5.2", title="Which harmonics vanish at 1.6 Hz with FF = 1.5 A", kind="set",
+          tier="understand",
+          hint="Look at k = 0 too. Ask whether loop, friction and reference are unchanged by "
+               "x → −x with t → t + T/2, and what such a symmetry does to bin k.")
+def _zero_harmonics():
+    return _vanishing_bins(f0_hz=1.6, ff_gain=1.5)
 
 
 def _y5(level_a, f_hz):

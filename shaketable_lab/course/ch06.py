@@ -3,6 +3,7 @@
 import numpy as np
 
 from .. import hosidf
+from ..control_design import PAPER_GAINS
 from ..simulate import simulate
 from . import exercise
 
@@ -36,14 +37,14 @@ def _flagged_linear_plant():
 @exercise("6.3", title="How much the floor rises with a filtered derivative", unit="", rtol=0.01,
           tier="understand",
           hint="Predict what Eq. 4 reads on average at k = 10 and at k = 2 for the loop whose "
-               "derivative is filtered at 500 Hz, leakage across the period edges included.",
+               "derivative is filtered at 400 Hz, leakage across the period edges included.",
           slips={"that is the ratio of the unfiltered loop; the exercise filters the derivative":
                  lambda: float(hosidf.closed_loop_noise_floor(10, noise_m=1e-4, n_periods=9)
                                .eq4_sigma_m[10]
                                / hosidf.closed_loop_noise_floor(10, noise_m=1e-4, n_periods=9)
                                .eq4_sigma_m[2])})
 def _floor_ratio():
-    p = hosidf.closed_loop_noise_floor(10, noise_m=1e-4, n_periods=9, derivative_cutoff_hz=500.0)
+    p = hosidf.closed_loop_noise_floor(10, noise_m=1e-4, n_periods=9, derivative_cutoff_hz=400.0)
     return float(p.eq4_sigma_m[10] / p.eq4_sigma_m[2])
 
 
@@ -53,25 +54,28 @@ def _floor_ratio():
                "period; the loop multiplies them by |S(jkω0)|, and averaging N periods divides "
                "the variance by N.")
 def _floor_k12():
-    p = hosidf.closed_loop_noise_floor(12, noise_m=5e-5, n_periods=9)
-    return float(p.periodic_sigma_m[12])
+    g = PAPER_GAINS
+    s = 2j * np.pi * 12.0
+    sensitivity = abs(g.K_f * s**2 / (g.K_f * s**2 + g.K_D * s + g.K_P))  # the continuous loop's S
+    return float(sensitivity * 2.0 * (5e-5 / np.sqrt(3.0)) / np.sqrt(10_000 * 9))
 
 
-@exercise("6.5", title="Significant without noise", kind="set", tier="understand",
-          hint="Run FF = F_c = 2 A with no noise and look at which harmonics k >= 2 pass Eq. 8; "
-               "compare the periods one by one.")
+@exercise("6.5", title="Significant without noise at 1.6 Hz", kind="set", tier="understand",
+          hint="Run FF = F_c = 2 A at f0 = 1.6 Hz with no noise and look at which harmonics k >= 2 "
+               "pass Eq. 8; ask where the reversal falls relative to the samples, and what the "
+               "scatter of a period-to-period identical residual is.")
 def _noise_free_set():
-    a = hosidf.analyze_simulation(simulate(ff_gain=2.0, noise_m=0.0))
+    a = hosidf.analyze_simulation(simulate(ff_gain=2.0, f0_hz=1.6, noise_m=0.0))
     return {int(k) for k in np.nonzero(a.significant[2:])[0] + 2}
 
 
-@exercise("6.6", title="Conservative or liberal at k = 2?", kind="choice", tier="understand",
+@exercise("6.6", title="Conservative or liberal at k = 6?", kind="choice", tier="understand",
           choices=("conservative", "calibrated", "liberal"),
-          hint="Compare what Eq. 4 reads at k = 2 with the true variance of the mean over many "
+          hint="Compare what Eq. 4 reads at k = 6 with the true variance of the mean over many "
                "seeds: which is larger, and what does that do to the ratio of Eq. 8?")
 def _conservative():
     p = hosidf.closed_loop_noise_floor(10, noise_m=1e-4, n_periods=9)
-    inflation = float(p.variance_inflation[2])
+    inflation = float(p.variance_inflation[6])
     if inflation > 1.1:
         return "conservative"
     return "liberal" if inflation < 0.9 else "calibrated"
@@ -98,7 +102,9 @@ def _eta_choice():
           hint="Write what Eq. 4 reads on average with the neighbours' covariance, V/N − 2 Re c/N², "
                "for N = 4 and N = 19 at k = 2, and take the ratio of the square roots.",
           slips={"that is √(19/4), the ratio of independent periods; at k = 2 the neighbours "
-                 "share the leakage": lambda: float(np.sqrt(19 / 4))})
+                 "share the leakage": lambda: float(np.sqrt(19 / 4)),
+                 "that is σ(N = 19)/σ(N = 4); the exercise asks for σ(N = 4)/σ(N = 19)":
+                 lambda: 1.0 / _more_periods()})
 def _more_periods():
     f4 = hosidf.closed_loop_noise_floor(10, n_periods=4)
     f19 = hosidf.closed_loop_noise_floor(10, n_periods=19)

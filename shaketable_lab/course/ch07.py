@@ -14,10 +14,33 @@ _PAPER_RUN = dict(noise_m=1e-5, seed=2019)
 """The chapter's running example: ±0.01 mm of noise, seed 2019, 10 periods."""
 
 
-@exercise("7.1", title="FF* for F_c = 3 A", unit="A", rtol=0.02, tier="design",
-          hint="Feedforward and friction enter at the same junction in the same units.")
-def _ff_star_3a():
-    return tuning.tune_feedforward(friction=Coulomb(3.0), ff_max=6.0, **_PAPER_RUN).ff_opt
+_FC_71 = 3.07
+"""Exercise 7.1: a friction level off the 0.2 A coarse grid."""
+
+_LEVELS_71 = ("0", "1", "2")
+"""The refinement levels Exercise 7.1 chooses from."""
+
+
+def _tune_71(levels: int):
+    return tuning.tune_feedforward(friction=Coulomb(_FC_71), ff_max=6.0, refine_levels=levels,
+                                   **_PAPER_RUN)
+
+
+def _meets_71(ff_opt: float) -> bool:
+    """Exercise 7.1's specification: FF* within 0.5 % of F_c."""
+    return abs(ff_opt - _FC_71) <= 0.005 * _FC_71
+
+
+@exercise("7.1", title="Refinement levels for a ±0.5 % specification", kind="choice",
+          choices=_LEVELS_71, tier="design",
+          hint="Each refinement divides the step by 10 around the best point of the level before; "
+               "compare the step with the distance from F_c to the coarse grid and with 0.5 % of "
+               "F_c, then verify with the tuner.")
+def _refine_levels():
+    for choice in _LEVELS_71:
+        if _meets_71(_tune_71(int(choice)).ff_opt):
+            return choice
+    raise RuntimeError("no refinement level of Exercise 7.1 meets the specification")
 
 
 @exercise("7.2", title="How many harmonics enter J at FF = 4.5 A", unit="harmonics", rtol=0.0,
@@ -46,7 +69,7 @@ def _sum_cost():
           hint="Harmonic k hides below its threshold while 4|F_c − FF|/(πk)·|P_s(jkω0)| < "
                "√(F^η)·σ(kω0); take σ from the FF = F_c run (±0.01 mm, seed 2019) analysed at "
                "η = 0.99, and the smallest bound over the odd k.",
-          slips={"that is the half-width at η = 0.95; the threshold of η = 0.99 is higher":
+          slips={"that is the half-width at η = 0.95; the exercise analyses at η = 0.99":
                  lambda: tuning.predicted_band_half_width(
                      analyze_simulation(simulate(ff_gain=2.0, **_PAPER_RUN))).half_width_a})
 def _band_half_width():
@@ -54,12 +77,13 @@ def _band_half_width():
     return tuning.predicted_band_half_width(a).half_width_a
 
 
-@exercise("7.5", title="Significant at FF = F_c with ±0.1 mm of noise", kind="set",
-          tier="understand",
-          hint="Run FF = 2 A with ±0.1 mm of noise (seed 2019) and list the η-significant k >= 2; "
-               "then ask whether another seed changes the list.")
+@exercise("7.5", title="Significant at FF = F_c with ±0.1 mm and a 2 kHz derivative filter",
+          kind="set", tier="understand",
+          hint="The filter shortens the window in which the noise decides the velocity's sign; "
+               "run FF = 2 A with ±0.1 mm of noise (seed 2019) and the filter, and list the "
+               "η-significant k >= 2.")
 def _residual_set():
-    a = analyze_simulation(simulate(ff_gain=2.0, noise_m=1e-4, seed=2019))
+    a = analyze_simulation(simulate(ff_gain=2.0, noise_m=1e-4, seed=2019, derivative_cutoff_hz=2000.0))
     return {int(k) for k in np.nonzero(a.significant[2:])[0] + 2}
 
 
@@ -83,7 +107,7 @@ def _slope():
 
 
 @exercise("7.7", title="The resolution of a short, strict design", unit="A", rtol=0.02,
-          tier="design",
+          tier="understand",
           hint="Tune with ±0.1 mm of noise, 3 periods (N = 2 after the transient), η = 0.999, "
                "seed 2019, FF from 0 to 6 A; the band's half-width is half the distance between "
                "its edges.")
@@ -93,9 +117,10 @@ def _short_band_half_width():
 
 
 @exercise("7.8", title="FF* for Coulomb plus viscous friction", unit="A", rtol=0.02, tier="design",
-          hint="Ask which part of the friction makes higher harmonics: the cost sees only those.",
-          slips={"that adds the viscous force at the peak velocity, b·Aω0; a linear force makes no "
-                 "harmonics, so the cost does not see it":
+          hint="Ask what the viscous force changes in the loop, and whether any FF·sgn(ṙ) can "
+               "cancel what that change leaves in the harmonics.",
+          slips={"that adds the viscous force at the peak velocity, b·Aω0; a switching "
+                 "feedforward cannot cancel a force proportional to the velocity":
                  lambda: 2.0 + 5.0 * 0.1 * 2 * np.pi})
 def _ff_star_viscous():
     return tuning.tune_feedforward(friction=Viscous(2.0, 5.0), ff_max=8.0, **_PAPER_RUN).ff_opt
