@@ -100,6 +100,7 @@ sphinx:
     # texlive-fonts-extra; tools/latex/bbm.sty stands in (the book uses no \mathbbm).
     latex_additional_files:
       - tools/latex/bbm.sty
+    latex_use_xindy: false  # the index by makeindex (TeX Live's own), not Debian's separate xindy
     html_extra_path:
       - book/_offline
     # The HTML book has no kernel: it skips widget views and shows the text/html

@@ -44,8 +44,9 @@ def test_exercises_solutions_equations_and_no_raw_markup(pdf_text):
     assert "Exercise (4.1 ·" in pdf_text and "Solution to Exercise (4.1 ·" in pdf_text
     for tag in ("(1)", "(7)", "(9)", "(10)"):
         assert tag in pdf_text
-    for raw in ("{eval}", "{glue", "{cite", "num.", "cite.t(", "cite.p("):
-        assert raw not in pdf_text, raw
+    # a role the build did not render (the API pages' docstrings may name the roles in code)
+    for raw in (r"\{eval\}`num\.", r"\{glue:", r"\{cite:[tp]\}`[a-z]"):
+        assert not re.search(raw, pdf_text), raw
 
 
 def test_the_pdf_holds_the_figures():

@@ -5,7 +5,7 @@ prints numbers — fixed point with 0–5 decimals and 2–6 significant digits,
 its sign — and searched, as a whole number, in what a reader sees above the exercise: the
 prose with its quoted numbers, tables, printed outputs and the solutions of earlier exercises.
 The value is also searched scaled by 10³, 10⁶, 10⁹, 10⁻³ and 100 (the same answer printed in
-mm, µm, nm, as a percentage). A set answer (two or more whole numbers) is searched as the book lists one, "3, 5, 7, 9".
+mm, µm, nm, as a percentage), in forms of four or more significant digits. A set answer (two or more whole numbers) is searched as the book lists one, "3, 5, 7, 9".
 Only forms with three or more significant digits are searched ("2.09", "0.955", "178.1"):
 a one- or two-digit number such as "2" or "0.5" occurs on every page for other reasons.
 
@@ -53,15 +53,17 @@ def printed_forms(value) -> set[str]:
     v = float(value)
     if v == 0 or not abs(v) < 1e15:
         return set()
-    forms = set()
-    for x in {scale * s for scale in UNIT_SCALES for s in (v, abs(v))}:
-        forms |= {f"{x:.{n}f}" for n in range(0, 6)}
-        forms |= {f"{x:.{n}g}" for n in range(2, 7)}
     keep = set()
-    for s in forms:
-        digits = re.sub(r"[^0-9]", "", s.split("e")[0]).lstrip("0")
-        if len(digits) >= 3:
-            keep.add(s)
+    for scale in UNIT_SCALES:
+        # in its own unit three significant digits are specific enough; scaled, four (a dB
+        # value 1.25 would otherwise match "125 Hz")
+        need = 3 if scale == 1.0 else 4
+        for x in (scale * v, scale * abs(v)):
+            forms = {f"{x:.{n}f}" for n in range(0, 6)} | {f"{x:.{n}g}" for n in range(2, 7)}
+            for s in forms:
+                digits = re.sub(r"[^0-9]", "", s.split("e")[0]).lstrip("0")
+                if len(digits) >= need:
+                    keep.add(s)
     return keep
 
 

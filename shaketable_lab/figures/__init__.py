@@ -185,7 +185,7 @@ class ExplorerFigure:
     Harmonics (Fig. 5 style, FF = 0 against the current FF), the cost
     J(FF) with the current FF marked, the zoom at a peak and the tracking
     error over one period (Fig. 6 style).  The lab draws it through its
-    subclass :class:`shaketable_lab.widgets.figure.LabFigure` (blitting, kept
+    subclass ``widgets.figure.LabFigure`` (blitting, kept
     limits), both live and for the static book's frames, so the two look the same.
 
     Parameters
