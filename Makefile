@@ -20,6 +20,11 @@ $(STAMP): requirements.txt pyproject.toml
 	$(BIN)/python -m pip install --quiet -r requirements.txt
 	$(BIN)/python -m pip install --quiet --no-deps -e .
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (shaketable-lab)" >/dev/null
+	@# nbgrader is for the course kit's commands; its JupyterLab menus and server pages stay off
+	@# in the students' JupyterLab (an instructor turns them on with `jupyter labextension enable`).
+	$(BIN)/jupyter labextension disable --level=sys_prefix @jupyter/nbgrader >/dev/null 2>&1
+	for e in formgrader validate_assignment assignment_list course_list; do \
+	  $(BIN)/jupyter server extension disable --sys-prefix nbgrader.server_extensions.$$e >/dev/null 2>&1; done
 	touch $(STAMP)
 
 # axe-core for the browser test, pinned by package-lock.json. Without npm the accessibility test

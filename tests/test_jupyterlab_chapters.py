@@ -77,6 +77,8 @@ def test_chapter_shows_numbers_not_markup_after_run_all(lab, name):
                                        ".some(c => c.innerText.includes('Run All Cells'))", timeout=30_000)
             except Exception:
                 raise AssertionError(f"{name}: no notice that the numbers come with the run") from None
+        menus = page.locator(".lm-MenuBar-itemLabel").all_inner_texts()
+        assert "Nbgrader" not in menus, "nbgrader's instructor menus show in the students' JupyterLab"
         run_all_cells(page)
         wait_until_idle(page, timeout_ms=900_000)
         try:
