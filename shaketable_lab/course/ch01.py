@@ -102,3 +102,46 @@ def _amplitude_for_peak_current():
 def _frequency_for_rms_current():
     inertial_peak = math.sqrt(2.0 * (_I_RMS_MAX**2 - _F_C**2))
     return math.sqrt(inertial_peak / (PAPER_PLANT.K_f * _A)) / (2.0 * math.pi)
+
+
+def rms_current_gap(run, *, inertial_a: float, coulomb_a: float = 2.0, fs_hz: float = 10_000.0) -> dict:
+    """Exercise 1.3's solution: where the simulated RMS current departs from the formula.
+
+    The formula adds the inertial current and the friction square wave as if uncorrelated:
+    :math:`\\sqrt{i_a^2/2 + F_c^2}`. The loop adds two effects: :math:`|T(j\\omega_0)|` on the
+    inertial current, and :math:`T` acting on the square wave's odd harmonics
+    (:math:`i = K_f s^2 T r + T F_c\\,\\mathrm{sgn}(\\dot r)` for a loop that never sticks);
+    sticking takes part of it back.
+
+    Parameters
+    ----------
+    run : SimulationResult
+        The PD-only run of the chapter.
+    inertial_a : float
+        :math:`K_f A\\omega_0^2`, A.
+    coulomb_a : float
+        :math:`F_c`, A.
+    fs_hz : float
+        The loop's sample rate, Hz.
+
+    Returns
+    -------
+    dict
+        ``simulated``, ``formula``, ``with_T1``, ``linear`` (A), ``T1`` (|T(jω0)|) and
+        ``peak`` (the sampled loop's peak, a ``closed_loop_peak``-like result).
+    """
+    from ..control_design import PAPER_GAINS, peak_magnitude, sampled_closed_loop_transfer_function
+
+    loop_z = sampled_closed_loop_transfer_function(PAPER_GAINS, fs_hz)
+
+    def T(f_hz):
+        return complex(loop_z(np.exp(2j * np.pi * f_hz / fs_hz)))
+
+    simulated = run.metrics().rms_current_a
+    formula = np.sqrt(inertial_a ** 2 / 2 + coulomb_a ** 2)
+    with_T1 = np.sqrt((abs(T(1.0)) * inertial_a) ** 2 / 2 + coulomb_a ** 2)
+    odd = np.arange(1, int(fs_hz / 2), 2)  # the square wave's odd harmonics below Nyquist
+    square = sum(abs(T(k)) ** 2 * (4 * coulomb_a / (np.pi * k)) ** 2 / 2 for k in odd)
+    linear = np.sqrt((abs(T(1.0)) * inertial_a) ** 2 / 2 + square)
+    return {"simulated": float(simulated), "formula": float(formula), "with_T1": float(with_T1),
+            "linear": float(linear), "T1": abs(T(1.0)), "peak": peak_magnitude(loop_z, f_min_hz=0.1)}
