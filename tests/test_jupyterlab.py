@@ -24,6 +24,11 @@ ROOT = Path(__file__).resolve().parent.parent
 def lab_page(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("jupyterlab")
     shutil.copy(ROOT / "book" / "11_interactive_lab.ipynb", tmp / "lab.ipynb")
+    # every cell attached to the page (JupyterLab 4 otherwise detaches cells out of view, and a
+    # located exercise far down the page can be gone before it is scrolled to)
+    settings = tmp / ".config" / "lab" / "user-settings" / "@jupyterlab" / "notebook-extension"
+    settings.mkdir(parents=True)
+    (settings / "tracker.jupyterlab-settings").write_text('{"windowingMode": "none"}')
     with running_jupyterlab(tmp) as (base, token), launched_browser() as browser:
         page = browser.new_page(viewport={"width": 1400, "height": 1000})
         open_notebook(page, base, token, "lab.ipynb")
@@ -39,8 +44,8 @@ def _shot(page, name):
 def test_myst_renders_exercises_with_their_solutions_folded(lab_page):
     page = lab_page
     exercise = page.locator(".jp-MarkdownCell .myst-exercise", has_text="11.1").first
-    exercise.scroll_into_view_if_needed()
     exercise.wait_for(timeout=30_000)
+    exercise.scroll_into_view_if_needed()
     solution = page.locator(".jp-MarkdownCell details", has_text="Solution to Exercise").first
     solution.wait_for(state="attached", timeout=30_000)
     assert solution.evaluate("(d) => d.open") is False

@@ -193,7 +193,7 @@ class MeasuredAnalysis:
     samples_used: int
     detrended: bool
     warnings: tuple[dict[str, str], ...]
-    scaling: dict = field(default_factory=dict)
+    scaling: dict[str, dict[str, object]] = field(default_factory=dict)
 
     def as_dict(self) -> dict:
         """JSON-ready summary (the keys of ``shaketable-lab analyze --json``)."""
