@@ -1,14 +1,35 @@
-import math
+"""control_design: PD gains, the closed loop, the sampled loop's poles and limits, the
+derivative filter, and the contracts of its functions (messages naming the parameter)."""
 
+import math
 import control
 import numpy as np
 import pytest
+import inspect
 
 from shaketable_lab.control_design import (PAPER_GAINS, closed_loop_transfer_function, design_pd,
                                            is_sampled_loop_stable, minimum_stable_sample_rate,
                                            sampled_loop_poles, second_order_target,
                                            step_overshoot_percent, step_response)
 from shaketable_lab.plant import PAPER_PLANT, PlantParameters
+from shaketable_lab.control_design import (JuryConditions, ResonancePeak, closed_loop_peak,
+                                           derivative_cutoff_for_noise_current,
+                                           derivative_filter_coefficient, derivative_filter_table,
+                                           jury_conditions, noise_current_rms, peak_magnitude,
+                                           sampled_characteristic_polynomial,
+                                           sampled_closed_loop_transfer_function,
+                                           sampled_pair_damping, unfiltered_stability_limit_hz)
+from shaketable_lab._validate import ParameterError
+from shaketable_lab import theory
+from shaketable_lab.control_design import peak_magnitude
+from shaketable_lab.friction import Coulomb
+from shaketable_lab.hosidf import analyze_harmonics, analyze_simulation
+from shaketable_lab.hosidf.closed_loop import closed_loop_noise_floor
+from shaketable_lab.hosidf.noise_calibration import noise_only_analysis
+from shaketable_lab.simulate import simulate_batch
+from shaketable_lab.tuning.explanations import cost_shape_rows
+from shaketable_lab.tuning.search import batch_costs, tune_feedforward
+from shaketable_lab.tuning.weaknesses import optimum_by_method, significance_across_seeds
 
 
 def test_paper_gains_to_a_tenth():
@@ -75,17 +96,6 @@ def test_design_for_the_2pi_plant():
     p = PlantParameters(lead_screw_2pi=True)
     g = design_pd(plant=p)
     assert g.K_P == pytest.approx(PAPER_GAINS.K_P / (2 * math.pi))
-
-
-# --- closed-loop peak, Jury conditions, closed-form limit, noise and the derivative filter ---
-
-from shaketable_lab.control_design import (JuryConditions, ResonancePeak, closed_loop_peak,
-                                           derivative_cutoff_for_noise_current,
-                                           derivative_filter_coefficient, derivative_filter_table,
-                                           jury_conditions, noise_current_rms, peak_magnitude,
-                                           sampled_characteristic_polynomial,
-                                           sampled_closed_loop_transfer_function,
-                                           sampled_pair_damping, unfiltered_stability_limit_hz)
 
 
 @pytest.mark.parametrize("zeta, f_n", [(0.75, 15.0), (0.3, 5.0), (1.2, 40.0)])
@@ -220,3 +230,131 @@ def test_derivative_filter_table_rows():
     assert rows[0]["step overshoot, %"] == pytest.approx(19.6, abs=0.1)
     assert rows[1]["noise current RMS, A"] == pytest.approx(0.552, abs=1e-3)
     assert rows[0]["peak |X/R|, dB"] == pytest.approx(1.94, abs=0.01)
+
+
+def test_design_pd_refuses_an_f_n_whose_k_p_underflows():
+    """f_n = 1e-200 Hz: ω_n² underflows to 0, refused under ``f_n_hz`` with the usable range."""
+    with pytest.raises(ParameterError) as info:
+        design_pd(f_n_hz=1e-200)
+    assert str(info.value) == ("f_n_hz = 1e-200 Hz gives K_P = K_f·ω_n² = 0 A/m, outside the "
+                               "float range; choose a natural frequency between about 1e-150 "
+                               "and 1e150 Hz")
+    assert info.value.parameters == ("f_n_hz",)
+
+
+def test_design_pd_refuses_an_f_n_whose_k_p_overflows_with_a_value_error():
+    """ω_n² beyond the float range is the documented ValueError naming f_n_hz, not OverflowError."""
+    with pytest.raises(ParameterError) as info:
+        design_pd(f_n_hz=1e160)
+    assert info.value.parameters == ("f_n_hz",)
+    assert str(info.value).startswith("f_n_hz = 1e+160 Hz gives K_P = K_f·ω_n² = inf A/m")
+
+
+def test_design_pd_refuses_a_zeta_whose_k_d_overflows():
+    """ζ = 1e300 at 10 GHz: K_P is finite but 2ζω_n·K_f is not, refused under ``zeta``."""
+    with pytest.raises(ParameterError) as info:
+        design_pd(zeta=1e300, f_n_hz=1e10)
+    assert str(info.value) == ("zeta = 1e+300 with f_n = 1e+10 Hz gives K_D = 2ζω_n·K_f = inf "
+                               "A·s/m, outside the float range")
+    assert info.value.parameters == ("zeta",)
+
+
+@pytest.mark.parametrize("kwargs, name, shown", [
+    ({"zeta": 0.0}, "zeta", "0"),
+    ({"zeta": -0.5}, "zeta", "-0.5"),
+    ({"f_n_hz": 0.0}, "f_n_hz", "0"),
+    ({"f_n_hz": -15.0}, "f_n_hz", "-15"),
+])
+def test_second_order_target_errors_name_the_parameter(kwargs, name, shown):
+    """A non-positive ``zeta`` or ``f_n_hz`` is refused in a message naming it."""
+    with pytest.raises(ParameterError) as info:
+        second_order_target(**kwargs)
+    assert str(info.value) == f"{name} must be > 0, got {shown}"
+    assert info.value.parameters == (name,)
+
+
+def test_second_order_target_signals_are_r_and_x():
+    """Input ``r``, output ``x``: the target can stand in for the loop in a block diagram."""
+    target = second_order_target()
+    loop = closed_loop_transfer_function()
+    assert list(target.input_labels) == ["r"] == list(loop.input_labels)
+    assert list(target.output_labels) == ["x"] == list(loop.output_labels)
+
+
+def test_sampled_characteristic_polynomial_default_rate_is_10_khz():
+    """The default call is the explicit 10 kHz call, bit for bit (and 10.001 kHz differs)."""
+    default = sampled_characteristic_polynomial()
+    explicit = sampled_characteristic_polynomial(PAPER_GAINS, 10_000.0, None)
+    assert default.tobytes() == explicit.tobytes()
+    assert not np.array_equal(default, sampled_characteristic_polynomial(PAPER_GAINS, 10_001.0))
+    # and it is the cubic of T = 1e-4 s: z³ + (b c1 − 2) z² + (1 + b(c1 − c0)) z − b c0
+    T = 1e-4
+    b = T * T / (2.0 * PAPER_GAINS.K_f)
+    c0 = PAPER_GAINS.K_D / T
+    c1 = PAPER_GAINS.K_P + c0
+    np.testing.assert_allclose(default, [1.0, b * c1 - 2.0, 1.0 + b * (c1 - c0), -b * c0],
+                               rtol=1e-12, atol=1e-15)
+
+
+def test_minimum_stable_sample_rate_refuses_a_limit_just_above_1_ghz():
+    """Lowest stable rate between 1 GHz and 1 GHz + 0.5 Hz: refused, not returned.
+
+    The gains are placed (ζ ≈ 0.195, f_n ≈ 97.7 MHz) so that the upward search, which starts
+    at f_n/100 and multiplies by 4, would land on 1e9 + 0.5 Hz, and the loop is unstable at
+    1 GHz but stable at 1e9 + 0.5 Hz.  No rate below 1 GHz is stable, so the documented refusal
+    is the right answer.
+    """
+    f_n = 100.0 * (1e9 + 0.5) / 1024.0
+    gains = design_pd(zeta=0.1951261575, f_n_hz=f_n)
+    top = max(1e3, 10.0 * (f_n * 1e-3)) * 4.0 ** 5
+    assert 1e9 < top <= 1e9 + 0.5
+    assert not is_sampled_loop_stable(gains, 1e9)
+    assert is_sampled_loop_stable(gains, top)
+    with pytest.raises(ValueError) as info:
+        minimum_stable_sample_rate(gains)
+    assert str(info.value) == ("no sample rate below 1 GHz makes the sampled PD loop stable "
+                               f"with K_P = {gains.K_P:.4g}, K_D = {gains.K_D:.4g}")
+
+
+@pytest.mark.parametrize("f_max_hz, shown", [(0.0, "0"), (-1.0, "-1"), (math.inf, "inf")])
+def test_peak_magnitude_bad_f_max_is_named(f_max_hz, shown):
+    """A non-positive or infinite ``f_max_hz`` is reported as ``f_max_hz``."""
+    with pytest.raises(ParameterError) as info:
+        peak_magnitude(closed_loop_transfer_function(), f_max_hz=f_max_hz)
+    expected = (f"f_max_hz must be > 0, got {shown}" if math.isfinite(f_max_hz)
+                else f"f_max_hz must be a finite real number, got {shown}")
+    assert str(info.value) == expected
+    assert info.value.parameters == ("f_max_hz",)
+
+
+def test_peak_magnitude_of_a_falling_response_is_at_the_lower_band_end():
+    """ζ = 1: |G| falls from 1 at every frequency, so the maximum is at ``f_min_hz``."""
+    target = second_order_target(zeta=1.0, f_n_hz=15.0)
+    peak = peak_magnitude(target, f_min_hz=0.01)
+    assert peak.f_hz == 0.01
+    u = 0.01 / 15.0
+    expected = 1.0 / abs(complex(1.0 - u * u, 2.0 * u))  # |1/(1 − u² + 2jζu)|, ζ = 1
+    assert peak.magnitude == pytest.approx(expected, rel=1e-12)
+
+
+def test_peak_magnitude_of_a_rising_response_is_at_the_upper_band_end():
+    """s/(s + 1) rises over the whole band, so the maximum is at ``f_max_hz``."""
+    high_pass = control.tf([1.0, 0.0], [1.0, 1.0])
+    peak = peak_magnitude(high_pass, f_min_hz=0.01, f_max_hz=50.0)
+    assert peak.f_hz == 50.0
+    w = 2.0 * math.pi * 50.0
+    assert peak.magnitude == pytest.approx(w / math.hypot(1.0, w), rel=1e-12)
+
+
+# --- contracts: defaults, messages and forwarded keywords ---
+# Survivors of the 2026-12-20 fresh mutation sample (seed 2): defaults, messages and forwarded keywords of control_design, hosidf and tuning
+
+
+def test_peak_magnitude_default_band_starts_at_0_01_hz():
+    # documented lower end of the band: 0.01 Hz. A first-order low-pass is largest at the
+    # lowest frequency, so its peak is found at f_min_hz itself.
+    assert inspect.signature(peak_magnitude).parameters["f_min_hz"].default == 0.01
+    p = peak_magnitude(control.tf([1.0], [1.0, 1.0]))
+    assert p.f_hz == pytest.approx(0.01, rel=1e-6)
+    w = 2 * np.pi * 0.01
+    assert p.magnitude == pytest.approx(1.0 / np.sqrt(1.0 + w * w), rel=1e-9)

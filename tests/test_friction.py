@@ -1,7 +1,18 @@
+"""None"""
+
 import numpy as np
 import pytest
+import io
+import json
+import os
 
 from shaketable_lab.friction import Coulomb, Friction, NoFriction, Stribeck, Viscous
+from shaketable_lab import cli
+from shaketable_lab.cli import main
+from shaketable_lab.friction import Coulomb, LuGre, Stribeck, Viscous
+from shaketable_lab.io import write_csv, write_record
+from shaketable_lab.signals import SampledReference
+from shaketable_lab.simulate import lugre_substeps_per_sample, simulate
 
 
 def test_coulomb_is_sign_law():
@@ -53,3 +64,25 @@ def test_lugre_is_a_friction_whose_steady_state_is_the_stribeck_curve():
     v = np.array([-0.2, -1e-3, 0.0, 5e-4, 0.3])
     np.testing.assert_allclose(f.force(v), Stribeck(2.0, 3.0, 1e-3, 0.4).force(v))
     assert f.kernel_parameters() == (2.0, 3.0, 1e-3, 0.4)
+
+
+# --- contracts: defaults, messages and forwarded keywords ---
+# Survivors of the 2026-12-20 fresh mutation sample (seed 2): defaults, messages and forwarding of the command line, io, friction and simulate.
+# 
+# * ``simulate``'s ``--periods`` defaults to the documented 10 (JSON and text);
+# * ``analyze``'s current-saturation line prints 100 × the fraction of samples at the limit;
+# * ``--json`` output is indented by two spaces, exactly as ``json.dumps(..., indent=2)``;
+# * ``_silence`` points a real descriptor at /dev/null (directly, and through ``main`` after a
+#   broken pipe on standard output);
+# * exact messages naming the parameter: ``Friction.scaled``'s ``factor``,
+#   ``lugre_substeps_per_sample``'s ``fs_hz``, ``samples_per_period`` of a run without f0, and the
+#   writers' "all columns must be 1-D arrays of one length" for equal-shaped 2-D columns.
+
+
+@pytest.mark.parametrize("law", [Coulomb(2.0), Viscous(2.0, 1.0), Stribeck(2.0, 3.0, 5e-3)],
+                         ids=["coulomb", "viscous", "stribeck"])
+def test_friction_scaled_negative_factor_names_factor(law):
+    with pytest.raises(ValueError) as info:
+        law.scaled(-1.5)
+    assert str(info.value) == "factor must be >= 0, got -1.5"
+    assert info.value.parameters == ("factor",)

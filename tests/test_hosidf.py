@@ -4,10 +4,21 @@ import control
 import numpy as np
 import pytest
 from scipy import stats
+import inspect
 
 from shaketable_lab import simulate
 from shaketable_lab.hosidf import (NotASinusoidWarning, analyze_harmonics, analyze_simulation,
                                    cut_periods, f_critical, single_sided_spectra, static_hosidf)
+from shaketable_lab import theory
+from shaketable_lab.control_design import peak_magnitude
+from shaketable_lab.friction import Coulomb
+from shaketable_lab.hosidf import analyze_harmonics, analyze_simulation
+from shaketable_lab.hosidf.closed_loop import closed_loop_noise_floor
+from shaketable_lab.hosidf.noise_calibration import noise_only_analysis
+from shaketable_lab.simulate import simulate_batch
+from shaketable_lab.tuning.explanations import cost_shape_rows
+from shaketable_lab.tuning.search import batch_costs, tune_feedforward
+from shaketable_lab.tuning.weaknesses import optimum_by_method, significance_across_seeds
 
 
 def test_single_sided_reads_back_amplitude_and_phase():
@@ -183,8 +194,6 @@ def test_calibration_table_matches_one_minus_eta():
         assert abs(fraction - expected) < 4 * np.sqrt(expected * eta / n_bins) + 1e-4
 
 
-# --- the test in closed loop -------------------------------------------------------------
-
 @pytest.fixture(scope="module")
 def linear_records():
     from shaketable_lab.hosidf import closed_loop_noise_analysis
@@ -264,3 +273,27 @@ def test_closed_loop_helpers_reject_bad_input():
         closed_loop_calibration(analysis=closed_loop_noise_analysis(seeds=[1], periods=3), seeds=[2])
     with pytest.raises(ValueError, match="harmonics"):
         closed_loop_noise_floor(6000)
+
+
+# --- contracts: defaults, messages and forwarded keywords ---
+# Survivors of the 2026-12-20 fresh mutation sample (seed 2): defaults, messages and forwarded keywords of control_design, hosidf and tuning
+
+
+def test_closed_loop_noise_floor_rejects_nonpositive_fs_hz_by_name():
+    with pytest.raises(ValueError, match=r"^fs_hz must be > 0, got -1") as info:
+        closed_loop_noise_floor(fs_hz=-1.0)
+    assert info.value.parameters == ("fs_hz",)
+
+
+def test_noise_only_analysis_adds_the_noise_to_the_fundamental():
+    n_trials, n_periods, P, K, a, seed = 3, 3, 16, 4, 0.05, 7
+    got = noise_only_analysis(n_trials=n_trials, n_periods=n_periods, samples_per_period=P,
+                              harmonics=K, noise_m=a, seed=seed)
+    rng = np.random.default_rng(seed)
+    t = np.arange(P * (n_periods + 1)) / P
+    u = np.cos(2 * np.pi * t)
+    y = u + rng.uniform(-a, a, (n_trials, t.size))
+    ref = analyze_harmonics(u, y, fs_hz=float(P), f0_hz=1.0, harmonics=K)
+    np.testing.assert_allclose(got.output_periods, ref.output_periods, rtol=0, atol=1e-15)
+    # the noise enters with a + sign: y - u is the noise drawn, not its negative
+    np.testing.assert_allclose(got.Y - ref.Y, 0.0, atol=1e-15)

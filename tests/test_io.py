@@ -1,8 +1,19 @@
+"""None"""
+
 import numpy as np
 import pytest
+import io
+import json
+import os
 
 from shaketable_lab import simulate
 from shaketable_lab.io import read_record, write_record, write_simulation_csv
+from shaketable_lab import cli
+from shaketable_lab.cli import main
+from shaketable_lab.friction import Coulomb, LuGre, Stribeck, Viscous
+from shaketable_lab.io import write_csv, write_record
+from shaketable_lab.signals import SampledReference
+from shaketable_lab.simulate import lugre_substeps_per_sample, simulate
 
 
 def test_round_trip(tmp_path):
@@ -75,3 +86,41 @@ def test_overwriting_a_csv_needs_no_posix_only_call(tmp_path, monkeypatch):
     monkeypatch.delattr(os, "chown", raising=False)
     write_record(target, {"t": [0.0, 0.001, 0.002], "y": [3.0, 4.0, 5.0]})
     assert list(read_record(target).column("y")) == [3.0, 4.0, 5.0]
+
+
+# --- contracts: defaults, messages and forwarded keywords ---
+# Survivors of the 2026-12-20 fresh mutation sample (seed 2): defaults, messages and forwarding of the command line, io, friction and simulate.
+# 
+# * ``simulate``'s ``--periods`` defaults to the documented 10 (JSON and text);
+# * ``analyze``'s current-saturation line prints 100 × the fraction of samples at the limit;
+# * ``--json`` output is indented by two spaces, exactly as ``json.dumps(..., indent=2)``;
+# * ``_silence`` points a real descriptor at /dev/null (directly, and through ``main`` after a
+#   broken pipe on standard output);
+# * exact messages naming the parameter: ``Friction.scaled``'s ``factor``,
+#   ``lugre_substeps_per_sample``'s ``fs_hz``, ``samples_per_period`` of a run without f0, and the
+#   writers' "all columns must be 1-D arrays of one length" for equal-shaped 2-D columns.
+
+
+TWO_D = {"a": np.zeros((2, 3)), "b": np.ones((2, 3))}  # one shape, but not 1-D
+
+
+def test_write_csv_refuses_equal_shaped_2d_columns():
+    buf = io.StringIO()
+    with pytest.raises(ValueError) as info:
+        write_csv(buf, TWO_D)
+    assert str(info.value) == "all columns must be 1-D arrays of one length"
+    assert buf.getvalue() == ""
+
+
+def test_write_record_refuses_equal_shaped_2d_columns(tmp_path):
+    target = tmp_path / "r.csv"
+    with pytest.raises(ValueError) as info:
+        write_record(target, TWO_D)
+    assert str(info.value) == "all columns must be 1-D arrays of one length"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_write_csv_refuses_columns_of_different_lengths():
+    with pytest.raises(ValueError) as info:
+        write_csv(io.StringIO(), {"a": np.zeros(3), "b": np.zeros(4)})
+    assert str(info.value) == "all columns must be 1-D arrays of one length"

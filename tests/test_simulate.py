@@ -2,11 +2,20 @@
 
 import numpy as np
 import pytest
-
 from reference_solver import continuous_loop, sampled_loop
+import io
+import json
+import os
+
 from shaketable_lab import (PAPER_GAINS, Coulomb, NoFriction, SampledReference, Stribeck, Viscous,
                             simulate, simulate_batch)
 from shaketable_lab.control_design import closed_loop_transfer_function, minimum_stable_sample_rate
+from shaketable_lab import cli
+from shaketable_lab.cli import main
+from shaketable_lab.friction import Coulomb, LuGre, Stribeck, Viscous
+from shaketable_lab.io import write_csv, write_record
+from shaketable_lab.signals import SampledReference
+from shaketable_lab.simulate import lugre_substeps_per_sample, simulate
 
 
 def _harmonics(x, per_period, K=9):
@@ -289,8 +298,6 @@ def test_ff_sign_is_validated():
         simulate_batch([0.0], ff_sign=None)
 
 
-# --- a real table: encoder quantisation, current limit, computation delay ---
-
 def test_default_model_is_the_ideal_table():
     res = simulate(periods=1)
     s = res.settings
@@ -444,3 +451,34 @@ def test_real_table_options_are_validated():
         simulate_batch([0.0], delay_samples=1.5, periods=1)
     with pytest.raises(TypeError, match="limits"):
         simulate(limits={"stroke_m": 0.05}, periods=1)
+
+
+# --- contracts: defaults, messages and forwarded keywords ---
+# Survivors of the 2026-12-20 fresh mutation sample (seed 2): defaults, messages and forwarding of the command line, io, friction and simulate.
+# 
+# * ``simulate``'s ``--periods`` defaults to the documented 10 (JSON and text);
+# * ``analyze``'s current-saturation line prints 100 × the fraction of samples at the limit;
+# * ``--json`` output is indented by two spaces, exactly as ``json.dumps(..., indent=2)``;
+# * ``_silence`` points a real descriptor at /dev/null (directly, and through ``main`` after a
+#   broken pipe on standard output);
+# * exact messages naming the parameter: ``Friction.scaled``'s ``factor``,
+#   ``lugre_substeps_per_sample``'s ``fs_hz``, ``samples_per_period`` of a run without f0, and the
+#   writers' "all columns must be 1-D arrays of one length" for equal-shaped 2-D columns.
+
+
+def test_lugre_substeps_nonpositive_fs_names_fs_hz():
+    with pytest.raises(ValueError) as info:
+        lugre_substeps_per_sample(LuGre(), 0.5291667, 0.0)
+    assert str(info.value) == "fs_hz must be > 0, got 0"
+    assert info.value.parameters == ("fs_hz",)
+    assert info.value.render({"fs_hz": "--fs"}) == "--fs must be > 0, got 0"
+
+
+def test_samples_per_period_without_f0_message():
+    fs = 1000.0
+    ref = SampledReference(0.01 * np.sin(2 * np.pi * np.arange(500) / fs), fs)  # no f0_hz
+    res = simulate(reference=ref, fs_hz=fs)
+    assert res.f0_hz is None
+    with pytest.raises(ValueError) as info:
+        res.samples_per_period()
+    assert str(info.value) == "the reference has no f0_hz, so it has no periods"
