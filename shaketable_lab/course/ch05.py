@@ -12,8 +12,8 @@ __all__: list[str] = []
 
 @exercise("5.1", title="|H_3| of sgn at amplitude 0.5", unit="", rtol=0.01,
           tier="understand",
-          hint="H_k = Y_k/U^k: the third harmonic of the square wave is 4/(3π); "
-               "divide by the input amplitude to the third power.")
+          hint="A HOSIDF relates the output's k-th harmonic to the input amplitude raised to "
+               "the k-th power; the relay's output is a square wave, whose Fourier series you know.")
 def _sign_h3():
     return float(abs(theory.sign_hosidf(0.5, 3)[3]))
 
@@ -58,8 +58,8 @@ def _ratio_35():
 
 @exercise("5.5", title="Friction as an equivalent damping at 0.5 Hz", unit="A·s/m", rtol=0.01,
           tier="understand",
-          hint="The describing function of F_c·sgn(v) for v = V cos θ is 4F_c/(πV); "
-               "V = A·ω0 with ω0 = 2π·0.5 rad/s.")
+          hint="Replace the relay by the gain its describing function gives at the velocity "
+               "amplitude of this test, and read that gain as a damping coefficient.")
 def _equivalent_damping():
     return theory.friction_equivalent_damping(2.0, 0.1 * 2.0 * np.pi * 0.5)
 
