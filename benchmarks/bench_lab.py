@@ -13,7 +13,7 @@ import time
 import numpy as np
 
 from shaketable_lab.figures import fig5_harmonics, fig6_time_response
-from shaketable_lab.style import figure_png
+from shaketable_lab.figures.style import figure_png
 from shaketable_lab.widgets import LabExplorer
 
 GOALS = {"ff_compute_s": 0.050, "ff_total_s": 0.200, "model_total_s": 1.0}

@@ -115,7 +115,7 @@ def run(repeat_fast=21, repeat_slow=3) -> list[dict]:
     return [
         {"case": "python-control input_output_response (baseline)", "median_s": pc_time,
          "ratio": 1.0, "harmonic_error": err_pc},
-        {"case": "shaketable_lab.simulate, one 10-period run", "median_s": single,
+        {"case": "shaketable_lab.simulation, one 10-period run", "median_s": single,
          "ratio": pc_time / single, "harmonic_error": err_ours},
         {"case": "simulate_batch, 64 FF gains, y only", "median_s": batch_y,
          "ratio": 64 * pc_time / batch_y, "harmonic_error": None},

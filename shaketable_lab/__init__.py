@@ -16,21 +16,19 @@ ipywidgets with :mod:`shaketable_lab.widgets`.
 from __future__ import annotations
 
 import importlib
-import sys
-import types
 
 __version__ = "0.1.0"
 
 # name -> module that owns it; imported on first use (PEP 562), so that ``import shaketable_lab``
 # (and the command line's signal handling in ``__main__``) loads nothing heavy, not even numpy
 _EXPORTS = {
-    "PAPER_GAINS": "control_design", "PDGains": "control_design", "design_pd": "control_design",
+    "PAPER_GAINS": "model.control_design", "PDGains": "model.control_design", "design_pd": "model.control_design",
     "Coulomb": "friction", "Friction": "friction", "LuGre": "friction",
     "NoFriction": "friction", "Stribeck": "friction", "Viscous": "friction",
-    "PAPER_PLANT": "plant", "PlantParameters": "plant",
-    "SampledReference": "signals", "SineReference": "signals",
-    "simulate": "simulate", "simulate_batch": "simulate",
-    "SHAKE_TABLE_II": "tables",
+    "PAPER_PLANT": "model.plant", "PlantParameters": "model.plant",
+    "SampledReference": "simulation.signals", "SineReference": "simulation.signals",
+    "simulate": "simulation.run", "simulate_batch": "simulation.run",
+    "SHAKE_TABLE_II": "model.tables",
 }
 
 __all__ = [
@@ -41,12 +39,12 @@ __all__ = [
 
 TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (a few ms)
 if TYPE_CHECKING:  # what type checkers and IDEs see; at run time __getattr__ loads these
-    from .control_design import PAPER_GAINS, PDGains, design_pd
-    from .friction import Coulomb, Friction, LuGre, NoFriction, Stribeck, Viscous
-    from .plant import PAPER_PLANT, PlantParameters
-    from .signals import SampledReference, SineReference
-    from .simulate import simulate, simulate_batch
-    from .tables import SHAKE_TABLE_II
+    from shaketable_lab.model.control_design import PAPER_GAINS, PDGains, design_pd
+    from shaketable_lab.friction import Coulomb, Friction, LuGre, NoFriction, Stribeck, Viscous
+    from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
+    from shaketable_lab.simulation.signals import SampledReference, SineReference
+    from shaketable_lab.simulation import simulate, simulate_batch
+    from shaketable_lab.model.tables import SHAKE_TABLE_II
 
 
 def __getattr__(name: str):
@@ -60,20 +58,3 @@ def __getattr__(name: str):
 
 def __dir__() -> list[str]:
     return sorted(set(globals()) | set(_EXPORTS))
-
-
-class _Package(types.ModuleType):
-    """The package's module type: a submodule bound on it keeps the name a function owns.
-
-    The import system binds ``shaketable_lab.simulate`` (the module) on the
-    package once it is imported; the eager ``from .simulate import simulate``
-    used to rebind the name to the function, and this keeps that meaning.
-    """
-
-    def __setattr__(self, name, value):
-        if isinstance(value, types.ModuleType) and _EXPORTS.get(name) == name:
-            value = getattr(value, name)
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _Package

@@ -39,7 +39,7 @@ def _install() -> None:
 def _entry() -> int:
     try:
         _install()
-        from .cli import main
+        from shaketable_lab.cli import main
 
         return main()
     except KeyboardInterrupt:

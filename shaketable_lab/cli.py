@@ -68,7 +68,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _add_model_options(p, *, with_ff: bool, periodic: bool = True):
-    from .tables import TABLES
+    from shaketable_lab.model.tables import TABLES
 
     g = p.add_argument_group("model")
     g.add_argument("--friction", type=float, default=2.0, metavar="FC",
@@ -105,7 +105,7 @@ def _add_model_options(p, *, with_ff: bool, periodic: bool = True):
                    help="first-order derivative filter cutoff, Hz (default: no filter)")
     g.add_argument("--acceleration-ff", action="store_true",
                    help="add the reference-acceleration feedforward K_f·r''")
-    from .simulate import FF_SIGN_SOURCES
+    from shaketable_lab.simulation import FF_SIGN_SOURCES
 
     g.add_argument("--ff-sign", choices=FF_SIGN_SOURCES, default="reference",
                    help="sign of the friction feedforward from the reference velocity (the paper) "
@@ -129,7 +129,7 @@ def _add_model_options(p, *, with_ff: bool, periodic: bool = True):
 
 
 def _add_cost_option(p):
-    from .tuning import COST_LABELS, COST_METHODS
+    from shaketable_lab.tuning import COST_LABELS, COST_METHODS
 
     p.add_argument("--method", choices=COST_METHODS, default=COST_METHODS[0],
                    help="cost: " + ", ".join(f"{m} ({COST_LABELS[m]})" for m in COST_METHODS)
@@ -186,7 +186,7 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser (also used to document the options)."""
     parser = _Parser(prog=PROG, description="Feedforward friction compensation by HOSIDFs "
                                             "on a shake table (teaching tools).")
-    from . import __version__
+    from shaketable_lab import __version__
 
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -302,10 +302,10 @@ def build_parser() -> argparse.ArgumentParser:
 def _model_kwargs(a, *, with_ff: bool) -> dict:
     from dataclasses import replace
 
-    from . import _validate
-    from .friction import Coulomb, LuGre, Stribeck, Viscous
-    from .plant import PlantParameters
-    from .tables import get_table
+    from shaketable_lab import _validate
+    from shaketable_lab.friction import Coulomb, LuGre, Stribeck, Viscous
+    from shaketable_lab.model.plant import PlantParameters
+    from shaketable_lab.model.tables import get_table
 
     viscous = a.viscous
     if a.friction_model == "coulomb":
@@ -354,7 +354,7 @@ def _print_json(obj, out):
 
 def _csv_destination(a):
     """``None`` (no CSV), ``"-"`` (standard output) or the checked file, before any computing."""
-    from .io import check_output_path
+    from shaketable_lab.io import check_output_path
 
     if a.csv is None:
         return None
@@ -368,7 +368,7 @@ def _csv_destination(a):
 
 def _write_csv(dest, columns, out):
     """Write the CSV to a file (atomically) or to standard output; nothing for ``None``."""
-    from .io import write_csv, write_record
+    from shaketable_lab.io import write_csv, write_record
 
     if dest == "-":
         write_csv(out, columns)
@@ -377,7 +377,7 @@ def _write_csv(dest, columns, out):
 
 
 def _cmd_simulate(a, out, err):
-    from .simulate import simulate
+    from shaketable_lab.simulation import simulate
 
     dest = _csv_destination(a)
     res = simulate(**_model_kwargs(a, with_ff=True))
@@ -432,7 +432,7 @@ def _real_table_lines(summary: dict) -> list:
 
 
 def _read_measured(a, path):
-    from .measurements import read_measurement
+    from shaketable_lab.measurements import read_measurement
 
     thousands = "auto" if a.thousands is None else (None if a.thousands == "none" else a.thousands)
     return read_measurement(path, time=a.time, time_unit=a.time_unit, fs_hz=a.fs,
@@ -441,7 +441,7 @@ def _read_measured(a, path):
 
 
 def _analysis_options(a) -> dict:
-    from . import _validate
+    from shaketable_lab import _validate
 
     _validate.positive("--f0", a.f0)
     _validate.in_open_interval("--eta", a.eta, 0.0, 1.0)
@@ -455,7 +455,7 @@ def _analysis_options(a) -> dict:
 
 
 def _cmd_analyze(a, out, err):
-    from .measurements import analyze_measurement
+    from shaketable_lab.measurements import analyze_measurement
 
     options = _analysis_options(a)
     rec = _read_measured(a, a.file)
@@ -491,7 +491,7 @@ def _cmd_analyze(a, out, err):
               f"{' (removed)' if res.detrended else ''}\n")
     if res.saturation_fraction is not None:
         out.write(f"current at the limit in {100 * res.saturation_fraction:.3g} % of the samples\n")
-    from .tuning import COST_LABELS
+    from shaketable_lab.tuning import COST_LABELS
 
     ks = ",".join(map(str, res.in_cost)) or "none"
     out.write(f"cost J ({COST_LABELS[a.method]}) = {result['cost']:.6g} over {len(res.in_cost)} "
@@ -501,7 +501,7 @@ def _cmd_analyze(a, out, err):
 
 
 def _cmd_sweep(a, out, err):
-    from .measurements import ff_from_name, read_manifest, tune_from_records
+    from shaketable_lab.measurements import ff_from_name, read_manifest, tune_from_records
 
     options = _analysis_options(a)
     if a.manifest:
@@ -560,7 +560,7 @@ class _ProgressBar:
 def _cmd_tune(a, out, err):
     import numpy as np
 
-    from .tuning import tune_feedforward
+    from shaketable_lab.tuning import tune_feedforward
 
     kw = _model_kwargs(a, with_ff=False)
     bar = _ProgressBar(err)
@@ -593,7 +593,7 @@ def _cmd_reproduce(a, out):
     import shutil
     import tempfile
 
-    from .reproduction import ff_conventions, reproduce
+    from shaketable_lab.reproduction import ff_conventions, reproduce
 
     folder = None
     if a.out is not None:  # checked before the computation, as every destination
@@ -602,7 +602,7 @@ def _cmd_reproduce(a, out):
     conventions = ff_conventions()
     written = []
     if folder is not None:
-        from . import figures
+        from shaketable_lab import figures
 
         # the folders this run creates (the first missing one and those below it): removed
         # again, if still empty, when the run stops before writing (an error, SIGINT, SIGTERM)
@@ -617,7 +617,7 @@ def _cmd_reproduce(a, out):
             try:  # draw into a hidden folder, then move each finished figure into place
                 for path in figures.save_paper_figures(staging, cmp):
                     final = os.path.join(a.out, os.path.basename(path))
-                    from .io import check_output_path
+                    from shaketable_lab.io import check_output_path
 
                     check_output_path(final, name="--out")
                     os.replace(path, final)
@@ -657,7 +657,7 @@ def _checked_folder(path: str) -> str:
     """A folder to write into: it exists (or its nearest existing parent does) and takes files."""
     import tempfile
 
-    from .io import describe_path
+    from shaketable_lab.io import describe_path
 
     if not path.strip():
         raise UsageError("--out needs a folder name, got an empty one")
@@ -683,9 +683,10 @@ def _checked_folder(path: str) -> str:
 def _cmd_replay(a, out, err):
     import os
 
-    from . import _validate
-    from .ground_motion import el_centro_1940, kanai_tajimi, read_at2, read_plain
-    from .replay import CommandLimits, replay, table_command
+    from shaketable_lab import _validate
+    from shaketable_lab.earthquakes.ground_motion import (el_centro_1940, kanai_tajimi, read_at2,
+                                                         read_plain)
+    from shaketable_lab.earthquakes import CommandLimits, replay, table_command
 
     dest = _csv_destination(a)
     if a.record is not None and a.record.lower() == "elcentro":
@@ -749,8 +750,8 @@ def _cmd_replay(a, out, err):
 def _cmd_experiment(a, out, err):
     import numpy as np
 
-    from . import _validate
-    from .mystery import MysteryTable
+    from shaketable_lab import _validate
+    from shaketable_lab.simulation.mystery import MysteryTable
 
     dest = _csv_destination(a)
     table = MysteryTable(_validate.whole_number("--mystery", a.mystery))
@@ -811,7 +812,7 @@ _EXPERIMENT_OPTION_OF = {**_OPTION_OF, "fs_hz": "the mystery table's sample rate
 
 def _message(exc: BaseException) -> str:
     """The error as one line, the library's parameter names given as the options that set them."""
-    from ._validate import ParameterError
+    from shaketable_lab._validate import ParameterError
 
     text = exc.render(_OPTION_OF) if isinstance(exc, ParameterError) else str(exc)
     return " ".join(text.split()) or type(exc).__name__
@@ -856,8 +857,8 @@ def _silence(stream):
 
 
 def _cmd_course(a, out):
-    from .course import CHAPTERS, kit
-    from .io import check_output_path
+    from shaketable_lab.course import CHAPTERS, kit
+    from shaketable_lab.io import check_output_path
 
     if a.chapter not in CHAPTERS:
         raise UsageError(f"CHAPTER must be one of {', '.join(map(str, CHAPTERS))} (the chapters "

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _validate
+from shaketable_lab import _validate
 
 _EPOCH_S = 1e6
 """A first time stamp beyond this (11.6 days) is a clock time: ``t`` is referred to it."""
@@ -393,7 +393,7 @@ def write_record(path, columns: dict, *, fmt: str = "%.12g") -> None:
 
 
 def write_simulation_csv(path, result) -> None:
-    """Write a :class:`~shaketable_lab.simulate.SimulationResult` as ``t,r,x,y,i``.
+    """Write a :class:`~shaketable_lab.simulation.SimulationResult` as ``t,r,x,y,i``.
 
     Parameters
     ----------

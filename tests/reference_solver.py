@@ -12,7 +12,7 @@ LSODA (:class:`scipy.integrate.ode`, a stiff BDF/Adams solver with an
 analytic Jacobian), restarted at every sample so that no step crosses a
 current jump.
 
-Neither shares code with :mod:`shaketable_lab._kernel`.
+Neither shares code with :mod:`shaketable_lab.simulation._kernel`.
 """
 
 import math

@@ -14,8 +14,8 @@ import shaketable_lab
 MODULES = sorted(m.name.removeprefix("shaketable_lab.")
                  for m in pkgutil.walk_packages(shaketable_lab.__path__, "shaketable_lab.")
                  if not m.name.rsplit(".", 1)[-1].startswith("_"))
-BELOW_FIGURES = ["plant", "control_design", "friction", "signals", "simulate", "theory", "hosidf", "tuning",
-                 "reproduction", "studies", "io", "ground_motion", "spectra", "replay"]
+BELOW_FIGURES = ["model", "friction", "simulation", "theory", "hosidf", "tuning", "reproduction",
+                 "studies", "io", "measurements", "earthquakes", "course"]
 
 
 def _loaded_after(code):

@@ -12,8 +12,8 @@ from shaketable_lab.cli import main
 from shaketable_lab import cli
 from shaketable_lab.friction import Coulomb, LuGre, Stribeck, Viscous
 from shaketable_lab.io import write_csv, write_record
-from shaketable_lab.signals import SampledReference
-from shaketable_lab.simulate import lugre_substeps_per_sample, simulate
+from shaketable_lab.simulation.signals import SampledReference
+from shaketable_lab.simulation import lugre_substeps_per_sample, simulate
 
 
 def run(*argv, out=None):
@@ -269,7 +269,7 @@ def test_experiment_writes_the_same_record_as_the_library(tmp_path):
     import numpy as np
 
     from shaketable_lab.io import read_record
-    from shaketable_lab.mystery import MysteryTable
+    from shaketable_lab.simulation.mystery import MysteryTable
 
     csv = tmp_path / "m.csv"
     code, out, err = run("experiment", "--mystery", "7", "--ff", "1", "--f0", "2", "--amplitude",

@@ -258,8 +258,8 @@ def replay_lines(d, command, damping="0.05"):
 
 
 def elcentro_command():
-    from shaketable_lab.ground_motion import el_centro_1940
-    from shaketable_lab.replay import table_command
+    from shaketable_lab.earthquakes.ground_motion import el_centro_1940
+    from shaketable_lab.earthquakes import table_command
 
     return table_command(el_centro_1940(), fs_hz=1000.0, fit_stroke=True)
 
@@ -302,8 +302,8 @@ def test_replay_csv_to_standard_output_moves_the_text_to_standard_error(here):
 
 
 def test_replay_damping_reaches_the_spectra(here):
-    from shaketable_lab.ground_motion import el_centro_1940
-    from shaketable_lab.spectra import response_spectrum
+    from shaketable_lab.earthquakes.ground_motion import el_centro_1940
+    from shaketable_lab.earthquakes.response_spectra import response_spectrum
 
     low = json.loads(run(*ELCENTRO, "--damping", "0.02", "--json")[1])
     high = json.loads(run(*ELCENTRO, "--damping", "0.2", "--json")[1])

@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from shaketable_lab import PAPER_GAINS, Coulomb, NoFriction, simulate
-from shaketable_lab.control_design import minimum_stable_sample_rate
+from shaketable_lab.model.control_design import minimum_stable_sample_rate
 from shaketable_lab.hosidf import analyze_harmonics
 from shaketable_lab.tuning import hosidf_cost, tune_feedforward, zero_cost_band
 

@@ -5,11 +5,12 @@ import pytest
 from matplotlib.figure import Figure
 
 from shaketable_lab import Coulomb, Stribeck, simulate
-from shaketable_lab import diagrams, figures
-from shaketable_lab.control_design import (closed_loop_transfer_function, second_order_target,
-                                           step_response)
+from shaketable_lab.figures import diagrams
+from shaketable_lab import figures
+from shaketable_lab.model.control_design import (closed_loop_transfer_function, second_order_target,
+                                                 step_response)
 from shaketable_lab.hosidf import analyze_simulation, noise_only_analysis, static_hosidf
-from shaketable_lab.style import RC, figure_png
+from shaketable_lab.figures.style import RC, figure_png
 from shaketable_lab.tuning import tune_feedforward
 
 UNITS = (", m", ", s", ", A", ", mm", ", Hz", ", dB", "degrees", "dimensionless", "(output", "cost",
@@ -237,14 +238,14 @@ def all_figures(runs):
 
 
 def test_every_figure_describes_itself_in_one_sentence(all_figures):
-    from shaketable_lab.style import alt_text
+    from shaketable_lab.figures.style import alt_text
 
     for name, fig in all_figures.items():
         assert_one_sentence(alt_text(fig))
 
 
 def test_fig5_alt_states_the_summed_harmonics_before_and_after(runs, all_figures):
-    from shaketable_lab.style import alt_text
+    from shaketable_lab.figures.style import alt_text
 
     _, _, a_off, a_on = runs
     text = alt_text(all_figures["fig5"])
@@ -256,7 +257,7 @@ def test_fig5_alt_states_the_summed_harmonics_before_and_after(runs, all_figures
 
 
 def test_fig6_and_tracking_alt_state_the_peak_error_of_the_last_period(runs, all_figures):
-    from shaketable_lab.style import alt_text
+    from shaketable_lab.figures.style import alt_text
 
     off, on, _, _ = runs
     last = off.t >= off.t[-1] - 1.0 + 0.5 / off.fs_hz  # the last 1 s period of the 1 Hz record
@@ -269,8 +270,8 @@ def test_fig6_and_tracking_alt_state_the_peak_error_of_the_last_period(runs, all
 def test_other_alts_state_their_numbers(runs, all_figures):
     from scipy import stats
 
-    from shaketable_lab.control_design import closed_loop_transfer_function, step_response
-    from shaketable_lab.style import alt_text
+    from shaketable_lab.model.control_design import closed_loop_transfer_function, step_response
+    from shaketable_lab.figures.style import alt_text
 
     t, x = step_response(closed_loop_transfer_function())
     assert_states(alt_text(all_figures["step"]), 100 * (np.max(x) - 1.0), "%")
@@ -304,8 +305,8 @@ def test_explorer_alt_follows_each_update(runs):
 
 
 def test_diagram_alts_state_the_plant_they_draw():
-    from shaketable_lab.plant import PAPER_PLANT, PlantParameters
-    from shaketable_lab.style import alt_text
+    from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
+    from shaketable_lab.figures.style import alt_text
 
     for fn in (diagrams.fig1_hosidf_fft, diagrams.fig2_tuning_flowchart, diagrams.fig3_shake_table,
                diagrams.fig4_block_diagram):
@@ -327,7 +328,7 @@ def test_display_bundle_carries_the_sentence_as_alt(all_figures):
 
     from PIL import Image
 
-    from shaketable_lab.style import alt_text, figure_mimebundle
+    from shaketable_lab.figures.style import alt_text, figure_mimebundle
 
     fig = all_figures["fig5"]
     data, metadata = figure_mimebundle(fig)
@@ -347,7 +348,7 @@ def test_display_bundle_carries_the_sentence_as_alt(all_figures):
 def test_ipython_displays_figures_with_their_alt():
     from IPython.core.interactiveshell import InteractiveShell
 
-    from shaketable_lab.style import alt_text, new_figure, set_alt_text
+    from shaketable_lab.figures.style import alt_text, new_figure, set_alt_text
 
     shell = InteractiveShell.instance()
     fig, ax = new_figure()

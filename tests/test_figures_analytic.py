@@ -61,7 +61,7 @@ def test_distinct_curves_have_distinct_styles(figures):
 def test_alt_texts_are_sentences_that_state_the_numbers_drawn(figures):
     from test_figures import assert_one_sentence, assert_states
 
-    from shaketable_lab.style import alt_text
+    from shaketable_lab.figures.style import alt_text
 
     for name, fig in figures.items():
         assert_one_sentence(alt_text(fig))

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from shaketable_lab.control_design import (PAPER_GAINS, closed_loop_peak,
-                                           closed_loop_transfer_function, sampled_loop_poles,
-                                           second_order_target)
+from shaketable_lab.model.control_design import (PAPER_GAINS, closed_loop_peak,
+                                                 closed_loop_transfer_function, sampled_loop_poles,
+                                                 second_order_target)
 from shaketable_lab.figures import design
 
 UNITS = (", s", ", mm", ", m", ", Hz", ", dB", ", A", "rad/s", "dimensionless")
@@ -86,7 +86,7 @@ def test_legend_does_not_cover_the_data(name):
 def test_alt_texts_are_sentences_that_state_the_numbers_drawn():
     from test_figures import assert_one_sentence, assert_states
 
-    from shaketable_lab.style import alt_text
+    from shaketable_lab.figures.style import alt_text
 
     figs = _figures()
     for name, fig in figs.items():

@@ -3,7 +3,7 @@
 import numpy as np
 
 from shaketable_lab.figures import noise
-from shaketable_lab.style import alt_text
+from shaketable_lab.figures.style import alt_text
 from test_figures import assert_one_sentence, assert_states
 
 K = np.arange(2, 11)

@@ -6,7 +6,7 @@ from matplotlib.figure import Figure
 
 from shaketable_lab import Coulomb, Stribeck, studies
 from shaketable_lab.figures import operating
-from shaketable_lab.style import figure_png
+from shaketable_lab.figures.style import figure_png
 
 UNITS = (", mm", ", Hz", ", A", ", ms", "dimensionless", "harmonic number")
 
@@ -70,7 +70,7 @@ def test_cost_map_marks_the_tuning_point(small_map):
 def test_alt_texts_are_sentences_that_state_the_map(small_map):
     from test_figures import assert_one_sentence, assert_states
 
-    from shaketable_lab.style import alt_text
+    from shaketable_lab.figures.style import alt_text
 
     figs = _figures(small_map)
     for name, fig in figs.items():

@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from shaketable_lab import friction_experiments as fe
+from shaketable_lab.friction import experiments as fe
 from shaketable_lab.course import ch13
 from shaketable_lab.figures import real_table
-from shaketable_lab.mystery import MysteryTable
-from shaketable_lab.style import figure_png
+from shaketable_lab.simulation.mystery import MysteryTable
+from shaketable_lab.figures.style import figure_png
 
 UNITS = (", A", ", mm", ", Hz", ", nm", ", s", ", ms", ", µm", ", %", ", A/s", ", mm/s",
          "dimensionless", "harmonic number", "period number")
@@ -82,7 +82,7 @@ def test_envelope_draws_every_limit_and_the_safe_region():
 def test_alt_texts_are_sentences_that_state_the_numbers_drawn(figures):
     from test_figures import assert_one_sentence, assert_states
 
-    from shaketable_lab.style import alt_text
+    from shaketable_lab.figures.style import alt_text
 
     for name, fig in figures.items():
         assert_one_sentence(alt_text(fig))

@@ -60,7 +60,7 @@ def test_sign_agreement_figure(noise):
 def test_alt_texts_are_sentences_that_state_the_numbers_drawn():
     from test_figures import assert_one_sentence, assert_states
 
-    from shaketable_lab.style import alt_text
+    from shaketable_lab.figures.style import alt_text
 
     measured = _sweep("measured", [[2, 2], [8, 8.5], [23, 24]])
     text = alt_text(ff_opt_noise_figure([measured]))

@@ -11,8 +11,8 @@ from shaketable_lab import cli
 from shaketable_lab.cli import main
 from shaketable_lab.friction import Coulomb, LuGre, Stribeck, Viscous
 from shaketable_lab.io import write_csv, write_record
-from shaketable_lab.signals import SampledReference
-from shaketable_lab.simulate import lugre_substeps_per_sample, simulate
+from shaketable_lab.simulation.signals import SampledReference
+from shaketable_lab.simulation import lugre_substeps_per_sample, simulate
 
 
 def test_coulomb_is_sign_law():

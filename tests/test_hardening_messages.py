@@ -10,7 +10,7 @@ import pytest
 
 import shaketable_lab
 from shaketable_lab import SampledReference, _validate, cli, simulate, simulate_batch
-from shaketable_lab.control_design import design_pd, minimum_stable_derivative_cutoff
+from shaketable_lab.model.control_design import design_pd, minimum_stable_derivative_cutoff
 from shaketable_lab.hosidf import analyze_harmonics, cut_periods
 from shaketable_lab.tuning import COST_METHODS, hosidf_cost, tune_feedforward
 
@@ -186,7 +186,7 @@ def test_cutoff_and_breakaway_messages_name_the_options(tmp_path, argv, options)
 
 
 def test_cutoff_and_breakaway_errors_name_the_parameters_in_the_library():
-    from shaketable_lab.control_design import derivative_filter_coefficient
+    from shaketable_lab.model.control_design import derivative_filter_coefficient
     from shaketable_lab.friction import LuGre
 
     with pytest.raises(_validate.ParameterError, match="derivative_cutoff_hz") as info:

@@ -110,7 +110,7 @@ def test_a_missing_folder_and_an_empty_name(tmp_path):
 def test_a_read_only_file_system_is_refused_before_computing(tmp_path, monkeypatch):
     import tempfile
 
-    sim = sys.modules["shaketable_lab.simulate"]
+    sim = sys.modules["shaketable_lab.simulation"]
 
     def read_only(*a, **k):
         raise OSError(errno.EROFS, os.strerror(errno.EROFS))
@@ -254,7 +254,7 @@ def test_a_loop_of_symbolic_links_is_refused_before_computing(tmp_path, monkeypa
     def no_simulation(**kw):
         raise AssertionError("the run was computed before the destination was checked")
 
-    monkeypatch.setattr(sys.modules["shaketable_lab.simulate"], "simulate", no_simulation)
+    monkeypatch.setattr(sys.modules["shaketable_lab.simulation"], "simulate", no_simulation)
     status, out, err = run_inprocess("simulate", "--periods", "1", "--csv",
                                      str(tmp_path / "loop1"))
     assert status == 2 and out == ""

@@ -10,12 +10,12 @@ from shaketable_lab import simulate
 from shaketable_lab.hosidf import (NotASinusoidWarning, analyze_harmonics, analyze_simulation,
                                    cut_periods, f_critical, single_sided_spectra, static_hosidf)
 from shaketable_lab import theory
-from shaketable_lab.control_design import peak_magnitude
+from shaketable_lab.model.control_design import peak_magnitude
 from shaketable_lab.friction import Coulomb
 from shaketable_lab.hosidf import analyze_harmonics, analyze_simulation
 from shaketable_lab.hosidf.closed_loop import closed_loop_noise_floor
 from shaketable_lab.hosidf.noise_calibration import noise_only_analysis
-from shaketable_lab.simulate import simulate_batch
+from shaketable_lab.simulation import simulate_batch
 from shaketable_lab.tuning.explanations import cost_shape_rows
 from shaketable_lab.tuning.search import batch_costs, tune_feedforward
 from shaketable_lab.tuning.weaknesses import optimum_by_method, significance_across_seeds
@@ -261,7 +261,8 @@ def test_calibration_rows_and_noise_floor_rows(linear_records):
 
 
 def test_closed_loop_helpers_reject_bad_input():
-    from shaketable_lab.hosidf import closed_loop_calibration, closed_loop_noise_analysis, closed_loop_noise_floor
+    from shaketable_lab.hosidf import (closed_loop_calibration, closed_loop_noise_analysis,
+                                       closed_loop_noise_floor)
 
     with pytest.raises(ValueError, match="seeds"):
         closed_loop_noise_analysis(seeds=[])

@@ -190,7 +190,7 @@ def test_closed_loop_records_keep_every_analysed_period_of_the_input():
     """
     from shaketable_lab.friction import NoFriction
     from shaketable_lab.hosidf import analyze_simulation
-    from shaketable_lab.simulate import simulate_batch
+    from shaketable_lab.simulation import simulate_batch
 
     a = closed_loop_noise_analysis(seeds=range(2), periods=4)
     one = analyze_simulation(simulate_batch([0.0], NoFriction(), noise_m=1e-4, seed=0,

@@ -27,19 +27,19 @@
   period of f0 is refused, one period exactly is accepted; an unstable delay's message gives
   the largest pole modulus *with* the derivative filter; the memory budget counts the four
   signals a single run keeps.
-* :func:`shaketable_lab.simulate.tracking_metrics` — a non-positive amplitude is refused under
+* :func:`shaketable_lab.simulation.tracking_metrics` — a non-positive amplitude is refused under
   the name ``amplitude_m``.
-* :func:`shaketable_lab.simulate.simulate` — the default ``stribeck_substeps`` is 20 (bit for
+* :func:`shaketable_lab.simulation.simulate` — the default ``stribeck_substeps`` is 20 (bit for
   bit), and an ``ff_gain`` over the model's current range is refused with unit and reason.
-* :func:`shaketable_lab.simulate.simulate_batch` — ``ff_gains``: a 0-d array is one gain, a 2-D
+* :func:`shaketable_lab.simulation.simulate_batch` — ``ff_gains``: a 0-d array is one gain, a 2-D
   one is refused, an array's bad element is reported as the Python value it holds (``bool
   True``, ``str '1.0'``), as for a list, a gain over the range is refused with unit and reason;
   a ``friction`` of the wrong type is named; and ``plant``, ``encoder_resolution_m``,
   ``limits`` and ``lugre_substeps`` reach the run (the batch row equals :func:`simulate`'s run
   with the same keyword, bit for bit, and differs from the run without it).
-* :func:`shaketable_lab.simulate.delayed_loop_poles` — the poles are those of the gains passed
-  (with no delay, the poles of :func:`~shaketable_lab.control_design.sampled_loop_poles`), and
-  anything but a :class:`~shaketable_lab.control_design.PDGains` is refused.
+* :func:`shaketable_lab.simulation.delayed_loop_poles` — the poles are those of the gains passed
+  (with no delay, the poles of :func:`~shaketable_lab.model.control_design.sampled_loop_poles`), and
+  anything but a :class:`~shaketable_lab.model.control_design.PDGains` is refused.
 """
 
 import builtins
@@ -54,17 +54,17 @@ from fs_support import assert_one_hidden_probe_removed, umask, unlinks_seen
 
 import shaketable_lab.io as sio
 
-from shaketable_lab.control_design import PAPER_GAINS, design_pd, sampled_loop_poles
+from shaketable_lab.model.control_design import PAPER_GAINS, design_pd, sampled_loop_poles
 import dataclasses
 
 from shaketable_lab.friction import LuGre, Stribeck, Viscous
 from shaketable_lab._validate import ParameterError, ParameterTypeError
 from shaketable_lab.io import (check_input_file, check_output_path, describe_path, read_record,
                                write_record)
-from shaketable_lab.plant import PAPER_PLANT
-from shaketable_lab.simulate import (MAX_CURRENT_A, delayed_loop_poles, simulate, simulate_batch,
-                                     tracking_metrics)
-from shaketable_lab.tables import TableLimits
+from shaketable_lab.model.plant import PAPER_PLANT
+from shaketable_lab.simulation import (MAX_CURRENT_A, delayed_loop_poles, simulate, simulate_batch,
+                                       tracking_metrics)
+from shaketable_lab.model.tables import TableLimits
 
 
 # ---------------------------------------------------------------------------------------------
@@ -316,7 +316,7 @@ def test_duration_must_cover_one_period_of_f0():
 
 def test_run_length_messages():
     """fs not a whole multiple of f0, a sampled reference too short, a run under 2 samples."""
-    from shaketable_lab.signals import SampledReference
+    from shaketable_lab.simulation.signals import SampledReference
 
     with pytest.raises(ParameterError) as info:
         simulate(f0_hz=1.0, fs_hz=1000.5, periods=1)
@@ -331,7 +331,7 @@ def test_run_length_messages():
 
 
 def test_unstable_delay_message_uses_the_filtered_loop():
-    from shaketable_lab.simulate import largest_stable_delay
+    from shaketable_lab.simulation import largest_stable_delay
 
     largest = largest_stable_delay(PAPER_GAINS, 1000.0, 100.0)
     rho = float(np.max(np.abs(delayed_loop_poles(PAPER_GAINS, 1000.0, 100.0, largest + 1))))
@@ -342,7 +342,7 @@ def test_unstable_delay_message_uses_the_filtered_loop():
 
 def test_memory_budget_counts_the_four_signals_simulate_keeps(monkeypatch):
     """1000 samples: 104 000 B with x, y, i and the friction force (96 000 B with three)."""
-    from shaketable_lab.simulate import run_memory_bytes
+    from shaketable_lab.simulation import run_memory_bytes
 
     assert run_memory_bytes(1000, 1, 4) == 8 * 1000 * (9 + 4)
     monkeypatch.setenv("SHAKETABLE_LAB_MAX_MEMORY", "100000")
@@ -355,7 +355,7 @@ def test_memory_budget_counts_the_four_signals_simulate_keeps(monkeypatch):
 
 def test_a_run_whose_state_overflowed_is_refused(monkeypatch):
     """Non-finite output from the kernel: a ValueError saying so, not inf in the result."""
-    import shaketable_lab._kernel as kernel
+    import shaketable_lab.simulation._kernel as kernel
 
     def overflowed(r, *args, store, **kwargs):
         out = {name: np.full((1, r.size), np.inf) for name in store}

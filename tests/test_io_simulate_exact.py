@@ -10,11 +10,11 @@ rather than refused, UTF-8 whatever the locale, the temporary file a hidden ``.t
 the target, a new file's mode ``0666`` less the umask — read without setting the umask, which
 other threads share — and, for root, an existing file's owner kept.
 
-Simulator (:mod:`shaketable_lab.simulate`): the message for a derivative filter that makes the
+Simulator (:mod:`shaketable_lab.simulation`): the message for a derivative filter that makes the
 loop unstable gives the cutoff it must exceed *at the run's sample rate* (checked against
 eigenvalues of the loop's transition matrix at that rate) or says that no cutoff helps;
-:func:`~shaketable_lab.simulate.delayed_loop_poles` names ``fs_hz``; and
-:func:`~shaketable_lab.simulate.largest_stable_delay`'s search returns the largest stable delay
+:func:`~shaketable_lab.simulation.delayed_loop_poles` names ``fs_hz``; and
+:func:`~shaketable_lab.simulation.largest_stable_delay`'s search returns the largest stable delay
 of a known monotone stability test up to its 65536-sample limit.
 """
 
@@ -38,7 +38,7 @@ from shaketable_lab import PAPER_GAINS, NoFriction, simulate
 from shaketable_lab._validate import ParameterError
 from shaketable_lab.io import read_record, write_csv, write_record
 
-ssim = importlib.import_module("shaketable_lab.simulate")  # the module (the package's
+ssim = importlib.import_module("shaketable_lab.simulation")  # the module (the package's
 # ``simulate`` attribute is the function)
 
 # ---------------------------------------------------------------------------------------------

@@ -13,9 +13,9 @@ import pytest
 from reference_solver import sampled_lugre_loop
 from shaketable_lab import PAPER_GAINS, Coulomb, simulate, simulate_batch
 from shaketable_lab.friction import LuGre, Stribeck
-from shaketable_lab.friction_experiments import (breakaway_force, frictional_lag, presliding,
+from shaketable_lab.friction.experiments import (breakaway_force, frictional_lag, presliding,
                                                  run_open_loop, stick_slip)
-from shaketable_lab.simulate import lugre_substeps_per_sample
+from shaketable_lab.simulation import lugre_substeps_per_sample
 
 
 def _harmonics(x, per_period, K=9):
@@ -244,7 +244,7 @@ def test_exponential_integrator_functions_against_their_definitions(y):
     # converges to round-off for y <= 1) and from expm1 for larger y, where cancellation is mild
     from math import expm1, factorial
 
-    from shaketable_lab._kernel import _phi123
+    from shaketable_lab.simulation._kernel import _phi123
 
     if y <= 1.0:
         exact = [sum((-y) ** n / factorial(n + k) for n in range(30)) for k in (1, 2, 3)]

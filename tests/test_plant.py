@@ -4,7 +4,8 @@ import control
 import numpy as np
 import pytest
 
-from shaketable_lab.plant import PAPER_PLANT, PlantParameters, open_loop_gain, plant_transfer_function
+from shaketable_lab.model.plant import (PAPER_PLANT, PlantParameters, open_loop_gain,
+                                        plant_transfer_function)
 
 
 def test_paper_open_loop_gain_eq10():
@@ -46,7 +47,7 @@ def test_lead_screw_flag_must_be_bool():
         PlantParameters(lead_screw_2pi="yes")
 
 
-from shaketable_lab.plant import identify_open_loop_gain, zoh_second_difference
+from shaketable_lab.model.plant import identify_open_loop_gain, zoh_second_difference
 
 
 def test_stage_mass_is_total_minus_load():

@@ -64,12 +64,11 @@ import math
 import numpy as np
 
 from shaketable_lab import Coulomb, Viscous, simulate
-from shaketable_lab.control_design import PAPER_GAINS, PDGains, sampled_loop_poles
+from shaketable_lab.model.control_design import PAPER_GAINS, PDGains, sampled_loop_poles
 from shaketable_lab.hosidf import f_critical
-from shaketable_lab.reproduction import (FFOptVersusNoise, bessel_equivalent_eta,
-                                         equation_readings, estimated_ff_opt_measured,
-                                         ff_opt_versus_noise, mean_measured_sign,
-                                         measured_sign_agreement,
+from shaketable_lab.reproduction import (FFOptVersusNoise, bessel_equivalent_eta, equation_readings,
+                                         estimated_ff_opt_measured, ff_opt_versus_noise,
+                                         mean_measured_sign, measured_sign_agreement,
                                          measured_sign_fourier_coefficients, p_only_loop_poles,
                                          predicted_tracking_error, residual_harmonics,
                                          reversal_lag_harmonics, sign_agreement_probability,

@@ -15,8 +15,8 @@ import pytest
 
 import shaketable_lab
 
-PACKAGES = ("tuning", "hosidf", "reproduction", "replay")
-MODULES = ("simulate", "signals", "measurements.analysis", "measurements.record",
+PACKAGES = ("tuning", "hosidf", "reproduction", "earthquakes", "simulation")
+MODULES = ( "measurements.analysis", "measurements.record",
            "measurements.sweep")
 
 
@@ -45,8 +45,8 @@ CLASSES = _result_classes()
 def _namespace(cls):
     ns = {"np": np, "typing": typing}
     for mod_name in ("shaketable_lab", "shaketable_lab.hosidf", "shaketable_lab.tuning",
-                     "shaketable_lab.simulate", "shaketable_lab.io", "shaketable_lab.spectra",
-                     "shaketable_lab.ground_motion", "shaketable_lab.tables",
+                     "shaketable_lab.simulation", "shaketable_lab.io", "shaketable_lab.earthquakes.response_spectra",
+                     "shaketable_lab.earthquakes.ground_motion", "shaketable_lab.model.tables",
                      "shaketable_lab.measurements"):
         ns.update(vars(importlib.import_module(mod_name)))
     ns.update(vars(importlib.import_module(cls.__module__)))

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from shaketable_lab import PAPER_PLANT, SampledReference, simulate, simulate_batch
-from shaketable_lab.control_design import design_pd
-from shaketable_lab.tables import (SHAKE_TABLE_II, STANDARD_GRAVITY_M_S2, TABLES, TableLimits,
-                                   TablePreset, get_table)
+from shaketable_lab.model.control_design import design_pd
+from shaketable_lab.model.tables import (SHAKE_TABLE_II, STANDARD_GRAVITY_M_S2, TABLES, TableLimits,
+                                         TablePreset, get_table)
 
 
 def test_shake_table_ii_constants():
@@ -99,6 +99,6 @@ def test_limits_and_presets_are_validated():
 
 
 def test_replay_accepts_the_presets_limits():
-    replay = pytest.importorskip("shaketable_lab.replay")
+    replay = pytest.importorskip("shaketable_lab.earthquakes")
     lim = replay.CommandLimits.of(SHAKE_TABLE_II.limits)
     assert lim.stroke_m == 0.0762 and lim.current_a == 15.0

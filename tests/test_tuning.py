@@ -10,12 +10,12 @@ from shaketable_lab.hosidf import analyze_simulation
 from shaketable_lab.tuning import (cost_across_seeds, cost_weakness_examples, optimum_by_method,
                                    tune_feedforward, zero_cost_band)
 from shaketable_lab import theory
-from shaketable_lab.control_design import peak_magnitude
+from shaketable_lab.model.control_design import peak_magnitude
 from shaketable_lab.friction import Coulomb
 from shaketable_lab.hosidf import analyze_harmonics, analyze_simulation
 from shaketable_lab.hosidf.closed_loop import closed_loop_noise_floor
 from shaketable_lab.hosidf.noise_calibration import noise_only_analysis
-from shaketable_lab.simulate import simulate_batch
+from shaketable_lab.simulation import simulate_batch
 from shaketable_lab.tuning.explanations import cost_shape_rows
 from shaketable_lab.tuning.search import batch_costs, tune_feedforward
 from shaketable_lab.tuning.weaknesses import optimum_by_method, significance_across_seeds
@@ -132,7 +132,7 @@ def test_false_alarms_flicker_on_the_linear_plant():
 
 
 def test_feedforward_residual_explains_the_harmonics():
-    from shaketable_lab.control_design import PAPER_GAINS
+    from shaketable_lab.model.control_design import PAPER_GAINS
     from shaketable_lab.tuning import feedforward_residual
 
     noisy = feedforward_residual(simulate(ff_gain=2.0, noise_m=1e-4, seed=2019))

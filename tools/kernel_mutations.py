@@ -1,7 +1,7 @@
 """Mutation testing of the numba kernel and the friction laws it compiles, which mutmut cannot reach.
 
 mutmut replaces each function by a Python trampoline that numba cannot compile, so
-``shaketable_lab/_kernel.py`` and the three law functions of ``shaketable_lab/friction.py``
+``shaketable_lab/simulation/_kernel.py`` and the three law functions of ``shaketable_lab/friction.py``
 (between ``# pragma: no mutate start/end``) are left out of ``make mutation``'s mutmut run.
 This script mutates them the same way by hand: each entry of :data:`MUTATIONS` is one small,
 plausible change (a sign, a factor, a dropped term, an off-by-one) to one line.  For each, it
@@ -53,7 +53,7 @@ class Mutation:
     note: str = ""  # what a survivor changes, measured, when it is not equivalent
 
 
-K, F = "shaketable_lab/_kernel.py", "shaketable_lab/friction.py"
+K, F = "shaketable_lab/simulation/_kernel.py", "shaketable_lab/friction.py"
 MUTATIONS = [
     # the controller
     Mutation(K, "y = quantum * math.floor(y / quantum + 0.5)", "y = quantum * math.floor(y / quantum)",

@@ -348,4 +348,5 @@ def check(exercise_id: str, value=_MISSING) -> CheckResult:
     return CheckResult(ex.id, False, f"✗ Exercise {ex.id}: not yet — {why}{end}{hint}")
 
 
-from .citations import cite  # noqa: E402  (light: pybtex is imported on first use)
+# light: pybtex is imported on first use
+from shaketable_lab.course.citations import cite  # noqa: E402

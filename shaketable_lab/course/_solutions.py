@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _answer, exercises
+from shaketable_lab.course import _answer, exercises
 
 __all__ = ["reference_answers", "reference"]
 

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..control_design import (PAPER_GAINS, closed_loop_peak, closed_loop_transfer_function,
-                              derivative_cutoff_for_noise_current, design_pd,
-                              minimum_stable_sample_rate, second_order_target,
-                              step_overshoot_percent)
-from ..friction import NoFriction
-from ..simulate import simulate
-from . import exercise
+from shaketable_lab.model.control_design import (PAPER_GAINS, closed_loop_peak,
+                                                 closed_loop_transfer_function,
+                                                 derivative_cutoff_for_noise_current, design_pd,
+                                                 minimum_stable_sample_rate, second_order_target,
+                                                 step_overshoot_percent)
+from shaketable_lab.friction import NoFriction
+from shaketable_lab.simulation import simulate
+from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 
@@ -32,7 +33,7 @@ def _sampled_measurement_d_overshoot(zeta, f_n_hz=15.0, fs_hz=10_000.0):
     """Step overshoot of the loop sampled at fs_hz with the backward-difference D on y only."""
     import control
 
-    from ..plant import PAPER_PLANT
+    from shaketable_lab.model.plant import PAPER_PLANT
 
     g = design_pd(zeta, f_n_hz)
     plant_z = control.sample_system(PAPER_PLANT.transfer_function(), 1.0 / fs_hz, "zoh")
@@ -98,7 +99,7 @@ def _ultimate_gain_exists():
     # never stable, never crossing, so no ultimate gain exists.
     import control
 
-    from ..plant import PAPER_PLANT
+    from shaketable_lab.model.plant import PAPER_PLANT
 
     G = PAPER_PLANT.transfer_function()
     poles = np.concatenate([control.feedback(k * G, 1).poles() for k in (10.0, 1e3, 1e5)])
@@ -109,7 +110,8 @@ def _ultimate_gain_exists():
           choices=("p1", "pm1", "a0", "det"), tier="understand",
           hint="Evaluate all four margins at the limit rate: which one is zero there?")
 def _binding_condition():
-    from ..control_design import jury_conditions, sampled_characteristic_polynomial
+    from shaketable_lab.model.control_design import (jury_conditions,
+                                                     sampled_characteristic_polynomial)
 
     fs = minimum_stable_sample_rate(PAPER_GAINS)
     j = jury_conditions(sampled_characteristic_polynomial(PAPER_GAINS, fs))

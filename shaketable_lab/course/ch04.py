@@ -12,11 +12,11 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from .. import theory
-from ..control_design import PAPER_GAINS, design_pd
-from ..friction import Coulomb
-from ..simulate import simulate
-from . import exercise
+from shaketable_lab import theory
+from shaketable_lab.model.control_design import PAPER_GAINS, design_pd
+from shaketable_lab.friction import Coulomb
+from shaketable_lab.simulation import simulate
+from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 

@@ -2,10 +2,10 @@
 
 import numpy as np
 
-from .. import theory
-from ..hosidf import analyze_simulation
-from ..simulate import simulate
-from . import exercise
+from shaketable_lab import theory
+from shaketable_lab.hosidf import analyze_simulation
+from shaketable_lab.simulation import simulate
+from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 

@@ -2,11 +2,11 @@
 
 import numpy as np
 
-from .. import theory, tuning
-from ..friction import Coulomb, Viscous
-from ..hosidf import analyze_simulation
-from ..simulate import simulate
-from . import exercise
+from shaketable_lab import theory, tuning
+from shaketable_lab.friction import Coulomb, Viscous
+from shaketable_lab.hosidf import analyze_simulation
+from shaketable_lab.simulation import simulate
+from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 

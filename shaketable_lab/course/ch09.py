@@ -6,13 +6,13 @@ import math
 
 from scipy.optimize import brentq
 
-from ..plant import PAPER_PLANT, PlantParameters
-from ..reproduction import (PAPER, bessel_equivalent_eta, estimated_ff_opt_measured,
-                            ff_conventions, ff_opt_versus_noise,
-                            measured_sign_fourier_coefficients, p_only_loop_poles,
-                            predicted_tracking_error, sign_agreement_probability)
-from ..theory import sign_fourier_coefficients
-from . import exercise
+from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
+from shaketable_lab.reproduction import (PAPER, bessel_equivalent_eta, estimated_ff_opt_measured,
+                                         ff_conventions, ff_opt_versus_noise,
+                                         measured_sign_fourier_coefficients, p_only_loop_poles,
+                                         predicted_tracking_error, sign_agreement_probability)
+from shaketable_lab.theory import sign_fourier_coefficients
+from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 
@@ -94,7 +94,7 @@ def _capstone_noise():
 
 
 def _tuned_ff_70():
-    from ..reproduction import compare_compensation
+    from shaketable_lab.reproduction import compare_compensation
 
     return compare_compensation(noise_m=7e-5, ff_sign="measured", seed=3, ff_max=40.0).tuning.ff_opt
 

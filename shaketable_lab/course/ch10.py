@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import studies, theory
-from ..friction import Coulomb, NoFriction, Stribeck, Viscous
-from ..hosidf import analyze_simulation
-from ..simulate import simulate, simulate_batch
-from ..tuning import hosidf_cost
-from . import exercise
+from shaketable_lab import studies, theory
+from shaketable_lab.friction import Coulomb, NoFriction, Stribeck, Viscous
+from shaketable_lab.hosidf import analyze_simulation
+from shaketable_lab.simulation import simulate, simulate_batch
+from shaketable_lab.tuning import hosidf_cost
+from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 
@@ -99,7 +99,7 @@ def _stribeck_harmonics():
           hint="The Stribeck levels depend on the peak velocity A·ω0 only: find the survey's "
                "points with the same A·ω0 — then confirm with a noise-free tuning.")
 def _stribeck_optimum():
-    from ..studies import ff_optimum_survey
+    from shaketable_lab.studies import ff_optimum_survey
 
     found = ff_optimum_survey(points=((2.0, 0.005),), frictions=[("Stribeck", STRIBECK)])
     return found[0].ff_opt

@@ -1,7 +1,7 @@
 """Chapter 13 (a real table): the chapter's studies and the reference answers of its exercises.
 
 The studies put one effect of a real table at a time into the paper's loop
-(:data:`~shaketable_lab.tables.SHAKE_TABLE_II`: its encoder, its 15 A
+(:data:`~shaketable_lab.model.tables.SHAKE_TABLE_II`: its encoder, its 15 A
 amplifier, a computation delay, LuGre friction) and report what each does to
 the harmonics, to the HOSIDF cost J (Eq. 7) and to the tuned FF*.  Each is
 cached, so the chapter, its hidden check and the worked solutions
@@ -20,17 +20,18 @@ from functools import lru_cache
 
 import numpy as np
 
-from .. import theory
-from ..control_design import (PAPER_GAINS, PDGains, derivative_filter_coefficient,
-                              noise_current_rms, sampled_pair_damping)
-from ..friction import LuGre, NoFriction
-from ..friction_experiments import presliding
-from ..hosidf import analyze_harmonics, analyze_simulation, closed_loop_noise_floor
-from ..mystery import MysteryTable
-from ..simulate import largest_stable_delay, simulate, simulate_batch
-from ..tables import STANDARD_GRAVITY_M_S2, SHAKE_TABLE_II
-from ..tuning import hosidf_cost, tune_feedforward
-from . import exercise
+from shaketable_lab import theory
+from shaketable_lab.model.control_design import (PAPER_GAINS, PDGains,
+                                                 derivative_filter_coefficient, noise_current_rms,
+                                                 sampled_pair_damping)
+from shaketable_lab.friction import LuGre, NoFriction
+from shaketable_lab.friction.experiments import presliding
+from shaketable_lab.hosidf import analyze_harmonics, analyze_simulation, closed_loop_noise_floor
+from shaketable_lab.simulation.mystery import MysteryTable
+from shaketable_lab.simulation import largest_stable_delay, simulate, simulate_batch
+from shaketable_lab.model.tables import STANDARD_GRAVITY_M_S2, SHAKE_TABLE_II
+from shaketable_lab.tuning import hosidf_cost, tune_feedforward
+from shaketable_lab.course import exercise
 
 __all__ = ["PRESET", "AMPLITUDE_M", "EDGE", "MYSTERY_SEED", "FILTER_TARGET_A", "preset_rows",
            "envelope", "start_kick", "peak_current_rows", "quantisation_floor",
@@ -242,7 +243,7 @@ def derivative_filter_rows(cutoffs_hz=(None, 1000.0, 500.0, 200.0, "design", 100
     with an ideal sensor (Coulomb 2 A, FF = 2 A, 5 cm, 1 Hz, noise-free),
     after the first period; its RMS is compared with the closed form for
     uniform noise of variance q²/12
-    (:func:`~shaketable_lab.control_design.noise_current_rms` at a = q/2).
+    (:func:`~shaketable_lab.model.control_design.noise_current_rms` at a = q/2).
     ``"design"`` is :func:`filter_cutoff_for_kick`.
 
     Parameters

@@ -1,6 +1,6 @@
 """Chapter 14 (measuring on a real table): the chapter's files, studies and reference answers.
 
-Every record comes from :class:`~shaketable_lab.mystery.MysteryTable` (the
+Every record comes from :class:`~shaketable_lab.simulation.mystery.MysteryTable` (the
 seed of chapter 13), is written to a temporary folder as a real export would
 be, and is read back with :func:`~shaketable_lab.measurements.read_measurement`,
 so the chapter, its hidden check and the worked solutions
@@ -16,12 +16,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..hosidf import analyze_harmonics
-from ..io import write_record
-from ..measurements import analyze_measurement, read_measurement, tune_from_records
-from ..mystery import MysteryTable
-from . import exercise
-from .ch13 import hidden_optimum
+from shaketable_lab.hosidf import analyze_harmonics
+from shaketable_lab.io import write_record
+from shaketable_lab.measurements import analyze_measurement, read_measurement, tune_from_records
+from shaketable_lab.simulation.mystery import MysteryTable
+from shaketable_lab.course import exercise
+from shaketable_lab.course.ch13 import hidden_optimum
 
 __all__ = ["SEED", "FS_HZ", "DRIFT_M_S", "SATURATION_RUN", "folder", "table", "baseline_file",
            "noise_floor_rows", "drift_file", "saturation_file", "sweep_files", "sweep", "FIRST_ROUND", "second_round", "third_round", "v_vertex",

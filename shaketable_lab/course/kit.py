@@ -33,7 +33,7 @@ import sys
 import warnings
 from pathlib import Path
 
-from . import CHAPTERS, exercises
+from shaketable_lab.course import CHAPTERS, exercises
 
 __all__ = ["assignment_name", "chapter_notebook", "source_notebook", "release", "grade",
            "write_grades_csv"]
@@ -326,7 +326,7 @@ def write_grades_csv(rows: list[dict], path) -> Path:
     path : path
         A regular file to write (replaced whole, never half-written).
     """
-    from ..io import check_output_path
+    from shaketable_lab.io import check_output_path
 
     path = check_output_path(path, name="path")
     tmp = path.with_name(path.name + ".tmp")

@@ -13,7 +13,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import TIERS, exercises
+from shaketable_lab.course import TIERS, exercises
 
 __all__ = ["ChapterOutline", "ExerciseOutline", "outline", "SETTINGS", "NEEDS"]
 

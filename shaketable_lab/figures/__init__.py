@@ -1,6 +1,6 @@
 """The paper's result figures (Fig. 5, 6) and the book's other plots, in one style.
 
-Fig. 1–4 (schematics) live in :mod:`shaketable_lab.diagrams`.  The reusable
+Fig. 1–4 (schematics) live in :mod:`shaketable_lab.figures.diagrams`.  The reusable
 artist groups :class:`HarmonicPlot` and :class:`TimeResponsePlot` draw
 Fig. 5 and Fig. 6 and also serve the sliders of ``shaketable_lab.widgets``,
 which update their data instead of rebuilding figures.  Nothing here
@@ -13,8 +13,8 @@ import os
 
 import numpy as np
 
-from ..style import COLORS, alt_text, figure_style, new_figure, set_alt_text
-from ._text import and_list, clauses, num, plural, q, span
+from shaketable_lab.figures.style import COLORS, alt_text, figure_style, new_figure, set_alt_text
+from shaketable_lab.figures._text import and_list, clauses, num, plural, q, span
 
 __all__ = [
     "HarmonicPlot", "TimeResponsePlot", "fig5_harmonics", "fig6_time_response",
@@ -23,7 +23,7 @@ __all__ = [
     "stick_slip_figure", "save_paper_figures", "ExplorerFigure",
 ]
 # Every figure function attaches a one-sentence description of what it shows, with
-# its key numbers computed from the data drawn: see shaketable_lab.style.alt_text.
+# its key numbers computed from the data drawn: see shaketable_lab.figures.style.alt_text.
 
 _TINY = 1e-12  # m: where exact zeros are drawn on a log axis
 
@@ -147,7 +147,7 @@ class TimeResponsePlot:
             self.span = self.ax_all.axvspan(0, 0, color=COLORS["highlight"], alpha=0.25)
 
     def update(self, off, on, period: int | None = None, zoom_half_width_s: float = 0.06):
-        """Redraw from two :class:`~shaketable_lab.simulate.SimulationResult` (data only).
+        """Redraw from two :class:`~shaketable_lab.simulation.SimulationResult` (data only).
 
         ``period`` is the period shown in the zoom and error panels (default: the last).
         """
@@ -383,7 +383,7 @@ def step_response_figure(responses):
 
 
 def _step_phrases(responses) -> str:
-    from .design import _step_phrase
+    from shaketable_lab.figures.design import _step_phrase
 
     return clauses(_step_phrase(label, t, x) for label, t, x in responses)
 
@@ -691,7 +691,7 @@ def save_paper_figures(out_dir, comparison) -> list[str]:
     comparison : CompensationComparison
         From :func:`shaketable_lab.reproduction.compare_compensation`.
     """
-    from .. import diagrams
+    from shaketable_lab.figures import diagrams
 
     figs = {
         "fig1_hosidf_fft.png": diagrams.fig1_hosidf_fft(),

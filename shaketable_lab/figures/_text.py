@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..result_table import format_number, format_quantity
+from shaketable_lab.result_table import format_number, format_quantity
 
 __all__ = ["q", "num", "and_list", "clauses", "plural", "finite", "span"]
 

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..result_table import format_number
-from ..style import COLORS, new_figure, set_alt_text
-from ._text import clauses, num, q
+from shaketable_lab.result_table import format_number
+from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
+from shaketable_lab.figures._text import clauses, num, q
 
 __all__ = ["friction_error_figure", "pole_zero_figure", "magnitude_peak_figure",
            "z_plane_figure", "spectral_radius_figure", "noise_current_figure",
@@ -121,7 +121,7 @@ def magnitude_peak_figure(systems, peaks=(), f_hz=None):
     systems : sequence of (str, control.TransferFunction)
         Continuous systems, or discrete ones (evaluated on the unit circle).
     peaks : sequence of (str, ResonancePeak)
-        Peaks to mark (:func:`shaketable_lab.control_design.closed_loop_peak`).
+        Peaks to mark (:func:`shaketable_lab.model.control_design.closed_loop_peak`).
     f_hz : array_like or None
         Frequencies, Hz (default 0.1 Hz to 300 Hz).
 

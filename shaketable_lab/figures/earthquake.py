@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..style import COLORS, new_figure, set_alt_text
-from ._text import clauses, num, q
+from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
+from shaketable_lab.figures._text import clauses, num, q
 
 __all__ = ["record_and_command_figure", "baseline_figure", "spectra_figure",
            "reversal_figure", "ilc_history_figure", "ratio_map_figure"]
@@ -24,7 +24,7 @@ def record_and_command_figure(motion, command, stroke_m: float | None = None):
     motion : GroundMotion
         The unscaled record.
     command : TableCommand
-        Its command (from :func:`shaketable_lab.replay.table_command`).
+        Its command (from :func:`shaketable_lab.earthquakes.table_command`).
     stroke_m : float or None
         Draw ±stroke as dashed lines, m.
     """
@@ -82,7 +82,7 @@ def spectra_figure(results: dict, *, title: str | None = None):
     Parameters
     ----------
     results : dict of str to ReplayResult
-        Keyed as :func:`shaketable_lab.replay.compare_controllers` returns them.
+        Keyed as :func:`shaketable_lab.earthquakes.compare_controllers` returns them.
     title : str or None
     """
     fig, (ax1, ax2) = new_figure(2, 1, figsize=(8.0, 6.0), sharex=True,

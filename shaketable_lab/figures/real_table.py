@@ -1,7 +1,7 @@
 """Figures of the real-table chapter (13): envelope, encoder, current limit, LuGre and the mystery table.
 
 Each function draws results it is given — from ``shaketable_lab.course.ch13``,
-:mod:`shaketable_lab.friction_experiments` or a mystery table's record — and
+:mod:`shaketable_lab.friction.experiments` or a mystery table's record — and
 computes nothing of its own beyond unit conversions.  Every axis carries its
 unit, every curve its own colour and line style.
 """
@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..style import COLORS, new_figure, set_alt_text
-from ._text import clauses, num, plural, q, span
+from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
+from shaketable_lab.figures._text import clauses, num, plural, q, span
 
 __all__ = ["envelope_figure", "start_kick_figure", "quantisation_floor_figure",
            "derivative_jitter_figure", "clipping_figure", "lugre_signatures_figure",
@@ -225,13 +225,13 @@ def lugre_signatures_figure(pre, loops, breakaway, stick, *, breakaway_estimate_
     Parameters
     ----------
     pre : OpenLoopRun
-        From :func:`~shaketable_lab.friction_experiments.presliding`.
+        From :func:`~shaketable_lab.friction.experiments.presliding`.
     loops : list of LagLoop
-        From :func:`~shaketable_lab.friction_experiments.frictional_lag`.
+        From :func:`~shaketable_lab.friction.experiments.frictional_lag`.
     breakaway : Breakaway
-        From :func:`~shaketable_lab.friction_experiments.breakaway_force`.
+        From :func:`~shaketable_lab.friction.experiments.breakaway_force`.
     stick : OpenLoopRun
-        From :func:`~shaketable_lab.friction_experiments.stick_slip`.
+        From :func:`~shaketable_lab.friction.experiments.stick_slip`.
     breakaway_estimate_a : array_like or None
         An estimate of the breakaway force at the same rates, A (drawn dashed).
 
@@ -392,7 +392,7 @@ def mystery_record_figure(record, *, seconds: float = 2.0):
     Parameters
     ----------
     record : Record
-        From :meth:`shaketable_lab.mystery.MysteryTable.run` (columns t, r, y, i).
+        From :meth:`shaketable_lab.simulation.mystery.MysteryTable.run` (columns t, r, y, i).
     seconds : float
         How much of the record to show, s.
 

@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..style import COLORS, new_figure, set_alt_text
-from ._text import clauses, num, q
+from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
+from shaketable_lab.figures._text import clauses, num, q
 
 __all__ = ["ff_opt_noise_figure", "sign_agreement_figure"]
 
@@ -105,7 +105,7 @@ def sign_agreement_figure(agreements, *, curve_points: int = 200):
     -------
     matplotlib.figure.Figure
     """
-    from ..reproduction import sign_agreement_probability
+    from shaketable_lab.reproduction import sign_agreement_probability
 
     fig, ax = new_figure(figsize=(7, 3.8))
     palette = (COLORS["compensated"], COLORS["uncompensated"], COLORS["acceleration"],

@@ -17,8 +17,8 @@ from functools import cached_property
 import numpy as np
 from scipy import special  # the F distribution without scipy.stats' 1 s import
 
-from .. import _validate
-from .spectra import cut_periods, single_sided_spectra
+from shaketable_lab import _validate
+from shaketable_lab.hosidf.spectra import cut_periods, single_sided_spectra
 
 __all__ = ["DEFAULT_FLOOR_RATIO", "MIN_MOTION_RATIO", "NotASinusoidWarning", "f_critical",
            "HarmonicAnalysis", "check_fundamental", "analyze_harmonics", "analyze_simulation"]
@@ -395,7 +395,7 @@ def analyze_simulation(result, *, harmonics: int = 10, skip_periods: int = 1,
     Parameters
     ----------
     result : SimulationResult or BatchResult
-        From :func:`shaketable_lab.simulate.simulate` or ``simulate_batch``.
+        From :func:`shaketable_lab.simulation.simulate` or ``simulate_batch``.
     harmonics, skip_periods, eta, floor_ratio, require_fundamental
         As for :func:`analyze_harmonics`.
 

@@ -18,9 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import special  # the F distribution without scipy.stats' 1 s import
 
-from .. import _validate
-from .analysis import DEFAULT_FLOOR_RATIO, HarmonicAnalysis, _frozen, analyze_simulation, f_critical
-from .noise_calibration import flagged_fraction, noise_only_analysis, with_eta
+from shaketable_lab import _validate
+from shaketable_lab.hosidf.analysis import (DEFAULT_FLOOR_RATIO, HarmonicAnalysis, _frozen,
+                                            analyze_simulation, f_critical)
+from shaketable_lab.hosidf.noise_calibration import flagged_fraction, noise_only_analysis, with_eta
 
 __all__ = ["closed_loop_noise_analysis", "closed_loop_calibration", "NoiseFloorPrediction",
            "closed_loop_noise_floor", "noise_floor_rows", "calibration_rows"]
@@ -45,7 +46,7 @@ def closed_loop_noise_analysis(*, seeds=range(100), ff_gain: float = 0.0, fricti
     With the default ``friction=None`` the plant is linear (no friction) and
     ``ff_gain = 0``: every harmonic k >= 2 of the measured position is then
     pure noise, shaped by the loop, and every flagged one is a false alarm.
-    :func:`~shaketable_lab.simulate.simulate_batch` shares one noise draw per
+    :func:`~shaketable_lab.simulation.simulate_batch` shares one noise draw per
     batch, so the records are simulated one seed at a time.
 
     Parameters
@@ -61,7 +62,7 @@ def closed_loop_noise_analysis(*, seeds=range(100), ff_gain: float = 0.0, fricti
     harmonics, skip_periods, eta, floor_ratio
         As for :func:`analyze_harmonics`.
     **simulation
-        Further options of :func:`~shaketable_lab.simulate.simulate_batch`
+        Further options of :func:`~shaketable_lab.simulation.simulate_batch`
         (periods, f0_hz, fs_hz, derivative_cutoff_hz, gains, …).
 
     Returns
@@ -75,8 +76,8 @@ def closed_loop_noise_analysis(*, seeds=range(100), ff_gain: float = 0.0, fricti
     >>> a.output_periods.shape
     (3, 2, 11)
     """
-    from ..friction import NoFriction
-    from ..simulate import simulate_batch
+    from shaketable_lab.friction import NoFriction
+    from shaketable_lab.simulation import simulate_batch
 
     seeds = _seed_list(seeds)
     noise_m = _validate.positive("noise_m", noise_m)
@@ -229,10 +230,10 @@ def closed_loop_noise_floor(harmonics: int = 10, *, noise_m: float = 1e-4, n_per
                             derivative_cutoff_hz: float | None = None) -> NoiseFloorPrediction:
     """Predict the noise floor of Eq. 3–4 for the linear sampled PD loop (no friction).
 
-    The sampled loop of :mod:`shaketable_lab.simulate` without friction has
+    The sampled loop of :mod:`shaketable_lab.simulation` without friction has
     the sensitivity :math:`S(z) = D_c(z)(z-1)^2 / \\chi(z)`, with :math:`\\chi` its
     characteristic polynomial
-    (:func:`~shaketable_lab.control_design.sampled_characteristic_polynomial`)
+    (:func:`~shaketable_lab.model.control_design.sampled_characteristic_polynomial`)
     and :math:`D_c(z) = z - \\alpha` the derivative filter's denominator.  The
     prediction is exact for that loop up to the start-up transient (see
     :class:`NoiseFloorPrediction`).
@@ -250,7 +251,7 @@ def closed_loop_noise_floor(harmonics: int = 10, *, noise_m: float = 1e-4, n_per
     fs_hz : float
         Controller sample rate, Hz (a whole multiple of f0).
     gains : PDGains or None
-        PD gains (default: the paper's, :data:`~shaketable_lab.control_design.PAPER_GAINS`).
+        PD gains (default: the paper's, :data:`~shaketable_lab.model.control_design.PAPER_GAINS`).
     derivative_cutoff_hz : float or None
         Cutoff of the derivative filter (``None``: off, as in the paper).
 
@@ -272,8 +273,8 @@ def closed_loop_noise_floor(harmonics: int = 10, *, noise_m: float = 1e-4, n_per
     """
     from scipy import signal
 
-    from ..control_design import (PAPER_GAINS, derivative_filter_coefficient,
-                                 sampled_characteristic_polynomial)
+    from shaketable_lab.model.control_design import (PAPER_GAINS, derivative_filter_coefficient,
+                                                     sampled_characteristic_polynomial)
 
     noise_m = _validate.positive("noise_m", noise_m)
     n_periods = _validate.whole_number("n_periods", n_periods, minimum=2)

@@ -12,8 +12,8 @@ import dataclasses
 
 import numpy as np
 
-from .. import _validate
-from .analysis import HarmonicAnalysis, analyze_harmonics
+from shaketable_lab import _validate
+from shaketable_lab.hosidf.analysis import HarmonicAnalysis, analyze_harmonics
 
 __all__ = ["noise_only_analysis", "flagged_fraction", "calibration", "with_eta"]
 
@@ -47,7 +47,7 @@ def noise_only_analysis(*, n_trials: int = 2000, n_periods: int = 6, samples_per
     HarmonicAnalysis
         With a leading batch axis of length ``n_trials``.
     """
-    from ..signals import as_generator
+    from shaketable_lab.simulation.signals import as_generator
 
     n_trials = _validate.whole_number("n_trials", n_trials, minimum=1)
     n_periods = _validate.whole_number("n_periods", n_periods, minimum=2)

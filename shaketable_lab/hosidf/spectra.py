@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _validate
+from shaketable_lab import _validate
 
 __all__ = ["cut_periods", "single_sided_spectra"]
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _validate
-from .spectra import single_sided_spectra
+from shaketable_lab import _validate
+from shaketable_lab.hosidf.spectra import single_sided_spectra
 
 __all__ = ["static_hosidf"]
 

@@ -15,12 +15,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .. import _validate
-from .harmonics import _robust_noise, estimate_frequency, harmonic_least_squares, sine_fit
-from .record import Measurement
+from shaketable_lab import _validate
+from shaketable_lab.hosidf.least_squares import (_robust_noise, estimate_frequency,
+                                                 harmonic_least_squares, sine_fit)
+from shaketable_lab.measurements.record import Measurement
 
 if TYPE_CHECKING:  # annotations only (hosidf is imported on use)
-    from ..hosidf import HarmonicAnalysis
+    from shaketable_lab.hosidf import HarmonicAnalysis
 
 __all__ = ["MeasuredAnalysis", "analyze_measurement", "LENGTH_UNITS", "length_unit", "steady_state"]
 
@@ -285,9 +286,9 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
     TypeError
         For a ``measurement`` or ``method`` of the wrong type.
     """
-    from ..hosidf import (DEFAULT_FLOOR_RATIO, MIN_MOTION_RATIO, HarmonicAnalysis,
-                          analyze_harmonics, check_fundamental)
-    from ..tuning.costs import _check_method, hosidf_cost
+    from shaketable_lab.hosidf import (DEFAULT_FLOOR_RATIO, MIN_MOTION_RATIO, HarmonicAnalysis,
+                                       analyze_harmonics, check_fundamental)
+    from shaketable_lab.tuning.costs import _check_method, hosidf_cost
 
     m = measurement
     f0_hz = _validate.positive("f0_hz", f0_hz)

@@ -16,9 +16,9 @@ import re
 
 import numpy as np
 
-from .. import _validate
-from .record import Measurement, _invisible
-from .timing import regularize
+from shaketable_lab import _validate
+from shaketable_lab.measurements.record import Measurement, _invisible
+from shaketable_lab.measurements.timing import regularize
 
 __all__ = ["TIME_UNITS", "MAX_COLUMNS", "read_measurement"]
 
@@ -69,7 +69,7 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
     ValueError
         One sentence naming the file, and the line and column where there is one.
     """
-    from ..io import check_input_file
+    from shaketable_lab.io import check_input_file
 
     path = check_input_file(str(path), "a file (a measured record: a text or .mat file)")
     if time_unit is not None and time_unit not in TIME_UNITS:
@@ -242,7 +242,7 @@ def _head_lines(path):
 def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="auto"):
     import pandas as pd
 
-    from .numbers import number_format, sample_body
+    from shaketable_lab.measurements.numbers import number_format, sample_body
 
     lines, encoding, notes = _head_lines(path)
     if not lines:

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:  # annotations only
-    from ..io import Record
+    from shaketable_lab.io import Record
 
 __all__ = ["Measurement"]
 
@@ -111,7 +111,7 @@ class Measurement:
     @property
     def record(self) -> Record:
         """The same samples as an :class:`~shaketable_lab.io.Record` with a ``t`` column."""
-        from ..io import Record
+        from shaketable_lab.io import Record
 
         return Record({"t": self.t_s, **{k: v for k, v in self.columns.items() if k != "t"}},
                       self.fs_hz, self.path)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .analysis import analyze_measurement
+from shaketable_lab.measurements.analysis import analyze_measurement
 
 __all__ = ["SweepRun", "SweepResult", "tune_from_records", "ff_from_name", "read_manifest",
            "MAX_FF_A"]
@@ -160,7 +160,7 @@ def tune_from_records(records, ff_values, *, f0_hz: float, input: str = "r", out
     ValueError
         With fewer than 2 records, unequal counts, or repeated gains.
     """
-    from ..tuning import zero_cost_band
+    from shaketable_lab.tuning import zero_cost_band
 
     records, ff_values = list(records), [float(v) for v in ff_values]
     for k, v in enumerate(ff_values):
@@ -251,7 +251,7 @@ def read_manifest(path) -> list:
     """
     import csv
 
-    from ..io import check_input_file
+    from shaketable_lab.io import check_input_file
 
     path = check_input_file(str(path), "a manifest file (a CSV with columns file,ff)")
     with open(path, newline="", encoding="utf-8-sig") as fh:

@@ -14,20 +14,20 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .. import _validate
-from ..control_design import PAPER_GAINS, PDGains
-from ..friction import Coulomb, Friction, Stribeck, Viscous
-from ..hosidf import analyze_simulation
-from ..plant import PAPER_PLANT, PlantParameters
-from ..simulate import simulate
-from ..theory import process_sensitivity, sign_fourier_coefficients
-from ..tuning import tune_feedforward
-from .paper import PAPER_NOISE_M
+from shaketable_lab import _validate
+from shaketable_lab.model.control_design import PAPER_GAINS, PDGains
+from shaketable_lab.friction import Coulomb, Friction, Stribeck, Viscous
+from shaketable_lab.hosidf import analyze_simulation
+from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
+from shaketable_lab.simulation import simulate
+from shaketable_lab.theory import process_sensitivity, sign_fourier_coefficients
+from shaketable_lab.tuning import tune_feedforward
+from shaketable_lab.reproduction.paper import PAPER_NOISE_M
 
 if TYPE_CHECKING:  # annotations only
-    from ..hosidf import HarmonicAnalysis
-    from ..simulate import SimulationResult
-    from ..tuning import TuningResult
+    from shaketable_lab.hosidf import HarmonicAnalysis
+    from shaketable_lab.simulation import SimulationResult
+    from shaketable_lab.tuning import TuningResult
 
 __all__ = ["harmonic_suppression", "CompensationComparison", "compare_compensation",
            "TrackingErrorPrediction", "predicted_tracking_error", "reversal_lag_window_s",
@@ -146,7 +146,7 @@ class CompensationComparison:
         K = _validate.whole_number("harmonics", harmonics, minimum=2)
         if K > a0.k[-1]:
             raise ValueError(f"harmonics must be <= the analysed K = {a0.k[-1]}, got {K}")
-        from ..theory import predicted_harmonics
+        from shaketable_lab.theory import predicted_harmonics
 
         settings = self.uncompensated.settings
         formula = predicted_harmonics(coulomb_a=self.uncompensated.friction.coulomb_a,
@@ -187,7 +187,7 @@ def compare_compensation(*, friction: Friction | None = None, noise_m: float = P
     method : str
         Cost (see :func:`~shaketable_lab.tuning.hosidf_cost`).
     **simulation
-        Further model options of :func:`~shaketable_lab.simulate.simulate`.
+        Further model options of :func:`~shaketable_lab.simulation.simulate`.
 
     Returns
     -------

@@ -11,10 +11,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..control_design import design_pd
-from ..friction import Coulomb, Friction, Viscous
-from ..plant import PAPER_PLANT, PlantParameters
-from ..tuning import tune_feedforward
+from shaketable_lab.model.control_design import design_pd
+from shaketable_lab.friction import Coulomb, Friction, Viscous
+from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
+from shaketable_lab.tuning import tune_feedforward
 
 __all__ = ["Convention", "ff_conventions"]
 

@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 
-from .. import _validate
-from ..plant import PAPER_PLANT
-from .paper import PAPER
+from shaketable_lab import _validate
+from shaketable_lab.model.plant import PAPER_PLANT
+from shaketable_lab.reproduction.paper import PAPER
 
 __all__ = ["p_only_loop_poles", "ziegler_nichols_rows"]
 

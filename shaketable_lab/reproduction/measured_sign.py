@@ -16,11 +16,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _validate
-from ..friction import Coulomb
-from ..simulate import FF_SIGN_SOURCES
-from ..theory import sign_fourier_coefficients
-from ..tuning import tune_feedforward
+from shaketable_lab import _validate
+from shaketable_lab.friction import Coulomb
+from shaketable_lab.simulation import FF_SIGN_SOURCES
+from shaketable_lab.theory import sign_fourier_coefficients
+from shaketable_lab.tuning import tune_feedforward
 
 __all__ = ["MEASURED_SIGN_NOISE_LEVELS_M", "sign_agreement_probability", "mean_measured_sign",
            "SignAgreement", "measured_sign_agreement", "measured_sign_fourier_coefficients",

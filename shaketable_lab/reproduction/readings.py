@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
-from .. import _validate
-from ..hosidf import f_critical
+from shaketable_lab import _validate
+from shaketable_lab.hosidf import f_critical
 
 __all__ = ["bessel_equivalent_eta", "equation_readings"]
 

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from ..control_design import design_pd
-from ..plant import PAPER_PLANT, PlantParameters
-from .comparison import compare_compensation
-from .conventions import ff_conventions
-from .paper import PAPER, PAPER_NOISE_M
+from shaketable_lab.model.control_design import design_pd
+from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
+from shaketable_lab.reproduction.comparison import compare_compensation
+from shaketable_lab.reproduction.conventions import ff_conventions
+from shaketable_lab.reproduction.paper import PAPER, PAPER_NOISE_M
 
 __all__ = ["reproduce", "markdown_table"]
 

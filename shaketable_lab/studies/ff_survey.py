@@ -10,11 +10,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .. import _validate
-from ..friction import Coulomb, Friction, Stribeck, Viscous
-from ..tuning import tune_feedforward
-from .friction_levels import predicted_ff_optimum
-from .runs import default_periods
+from shaketable_lab import _validate
+from shaketable_lab.friction import Coulomb, Friction, Stribeck, Viscous
+from shaketable_lab.tuning import tune_feedforward
+from shaketable_lab.studies.friction_levels import predicted_ff_optimum
+from shaketable_lab.studies.runs import default_periods
 
 __all__ = ["FFOptimum", "ff_optimum_survey"]
 

@@ -13,12 +13,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _validate
-from ..control_design import PAPER_GAINS, PDGains
-from ..friction import Coulomb, Friction, Stribeck  # Coulomb, Stribeck: the examples' laws
-from ..simulate import simulate  # the examples' runs
-from ..theory import sign_fourier_coefficients
-from .linear_error import _closed_loop, _process_sensitivity
+from shaketable_lab import _validate
+from shaketable_lab.model.control_design import PAPER_GAINS, PDGains
+from shaketable_lab.friction import Coulomb, Friction, Stribeck  # Coulomb, Stribeck: the examples
+from shaketable_lab.simulation import simulate  # the examples' runs
+from shaketable_lab.theory import sign_fourier_coefficients
+from shaketable_lab.studies.linear_error import _closed_loop, _process_sensitivity
 
 __all__ = ["effective_friction_levels", "stribeck_level_formula", "predicted_friction_harmonics",
            "predicted_ff_optimum", "measured_friction_levels"]
@@ -254,7 +254,7 @@ def measured_friction_levels(result, *, harmonics: int = 10, skip_periods: int =
     Parameters
     ----------
     result : SimulationResult
-        A single run of :func:`~shaketable_lab.simulate.simulate` (it stores the friction force).
+        A single run of :func:`~shaketable_lab.simulation.simulate` (it stores the friction force).
     harmonics : int
         Highest harmonic K (>= 1).
     skip_periods : int

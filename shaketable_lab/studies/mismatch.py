@@ -12,10 +12,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..friction import Coulomb, Friction, Stribeck, Viscous
-from ..hosidf import analyze_simulation
-from ..simulate import SimulationResult, TrackingMetrics, simulate
-from ..tuning import tune_feedforward
+from shaketable_lab.friction import Coulomb, Friction, Stribeck, Viscous
+from shaketable_lab.hosidf import analyze_simulation
+from shaketable_lab.simulation import SimulationResult, TrackingMetrics, simulate
+from shaketable_lab.tuning import tune_feedforward
 
 __all__ = ["MismatchCase", "model_mismatch", "controller_comparison"]
 

@@ -12,15 +12,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _validate
-from ..friction import Coulomb, Friction
-from ..hosidf import analyze_simulation
-from ..simulate import simulate_batch
-from ..theory import stick_threshold_a, stick_time_s
-from ..tuning import hosidf_cost
-from .linear_error import linear_error_rms_m
-from .mismatch import DEFAULT_NOISE_M
-from .runs import comparison_row, default_periods, stick_time_per_reversal_s
+from shaketable_lab import _validate
+from shaketable_lab.friction import Coulomb, Friction
+from shaketable_lab.hosidf import analyze_simulation
+from shaketable_lab.simulation import simulate_batch
+from shaketable_lab.theory import stick_threshold_a, stick_time_s
+from shaketable_lab.tuning import hosidf_cost
+from shaketable_lab.studies.linear_error import linear_error_rms_m
+from shaketable_lab.studies.mismatch import DEFAULT_NOISE_M
+from shaketable_lab.studies.runs import comparison_row, default_periods, stick_time_per_reversal_s
 
 __all__ = ["OperatingMap", "operating_map"]
 

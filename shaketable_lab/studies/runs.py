@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 
-from .. import _validate
-from ..simulate import simulate  # the examples' runs
+from shaketable_lab import _validate
+from shaketable_lab.simulation import simulate  # the examples' runs
 
 __all__ = ["comparison_row", "default_periods", "stick_time_per_reversal_s"]
 

@@ -1,7 +1,7 @@
 """Closed-form predictions the book derives and checks against the simulator.
 
 Everything here is pencil-and-paper analysis of the continuous PD loop with
-Coulomb friction, in the current-equivalent units of :mod:`shaketable_lab.simulate`:
+Coulomb friction, in the current-equivalent units of :mod:`shaketable_lab.simulation`:
 
 .. math:: K_f \\ddot x = K_P e + K_D \\dot e + FF\\,\\mathrm{sgn}(\\dot r) - F_c\\,\\mathrm{sgn}(\\dot x),
           \\qquad e = r - x, \\qquad r = A\\sin\\omega_0 t .
@@ -48,14 +48,17 @@ formula, the predicted spectrum), ``sticking``, ``balance`` and ``checks`` (the 
 against the simulator); every public name is re-exported here.
 """
 
-from .loop import process_sensitivity, tracking_response
-from .describing_function import sign_describing_function, sign_fourier_coefficients, sign_hosidf
-from .harmonics import friction_waveform, predicted_harmonics, predicted_spectrum
-from .sticking import (StickPhases, measured_sticks, no_stick_ff_a, stick_current_a,
-                       stick_ramp_current_a, stick_threshold_a, stick_time_s,
-                       sticks_at_reversal)
-from .balance import friction_equivalent_damping, harmonic_balance_fundamental
-from .checks import fundamental_table, harmonic_formula_error, harmonic_table, stick_table
+from shaketable_lab.theory.loop import process_sensitivity, tracking_response
+from shaketable_lab.theory.describing_function import (sign_describing_function,
+                                                       sign_fourier_coefficients, sign_hosidf)
+from shaketable_lab.theory.harmonics import (friction_waveform, predicted_harmonics,
+                                             predicted_spectrum)
+from shaketable_lab.theory.sticking import (StickPhases, measured_sticks, no_stick_ff_a,
+                                            stick_current_a, stick_ramp_current_a,
+                                            stick_threshold_a, stick_time_s, sticks_at_reversal)
+from shaketable_lab.theory.balance import friction_equivalent_damping, harmonic_balance_fundamental
+from shaketable_lab.theory.checks import (fundamental_table, harmonic_formula_error, harmonic_table,
+                                          stick_table)
 
 __all__ = ["process_sensitivity", "sign_fourier_coefficients", "sign_describing_function",
            "sign_hosidf", "tracking_response", "predicted_harmonics", "predicted_spectrum",

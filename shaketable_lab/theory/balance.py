@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 
-from .. import _validate
-from ..control_design import PAPER_GAINS, PDGains
-from .describing_function import sign_describing_function
-from .loop import _gains, _tracking_response
+from shaketable_lab import _validate
+from shaketable_lab.model.control_design import PAPER_GAINS, PDGains
+from shaketable_lab.theory.describing_function import sign_describing_function
+from shaketable_lab.theory.loop import _gains, _tracking_response
 
 __all__ = ["friction_equivalent_damping", "harmonic_balance_fundamental"]
 

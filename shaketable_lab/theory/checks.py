@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _validate
-from ..control_design import PAPER_GAINS
-from .balance import harmonic_balance_fundamental
-from .harmonics import predicted_spectrum
-from .sticking import measured_sticks, stick_current_a, stick_time_s
+from shaketable_lab import _validate
+from shaketable_lab.model.control_design import PAPER_GAINS
+from shaketable_lab.theory.balance import harmonic_balance_fundamental
+from shaketable_lab.theory.harmonics import predicted_spectrum
+from shaketable_lab.theory.sticking import measured_sticks, stick_current_a, stick_time_s
 
 __all__ = ["stick_table", "harmonic_table", "fundamental_table", "harmonic_formula_error"]
 
@@ -24,7 +24,7 @@ def stick_table(coulomb_levels=(1.25, 1.5, 2.0, 3.0, 4.0, 5.0), *, ff_gain: floa
     ff_gain : float
         Feedforward gain FF, A (the same for every level).
     **simulate_options
-        Passed to :func:`shaketable_lab.simulate.simulate_batch` (e.g.
+        Passed to :func:`shaketable_lab.simulation.simulate_batch` (e.g.
         ``amplitude_m``, ``f0_hz``, ``periods``; noise-free by default).
 
     Returns
@@ -38,8 +38,8 @@ def stick_table(coulomb_levels=(1.25, 1.5, 2.0, 3.0, 4.0, 5.0), *, ff_gain: floa
         sample in which the stage stops, so the held current is either side of the flip) and
         ``peak error (mm)`` (the peak of :math:`|r - x|` after the first period).
     """
-    from ..friction import Coulomb
-    from ..simulate import simulate_batch
+    from shaketable_lab.friction import Coulomb
+    from shaketable_lab.simulation import simulate_batch
 
     levels = [_validate.nonnegative("coulomb_levels", f) for f in coulomb_levels]
     if not levels:
@@ -74,9 +74,9 @@ def stick_table(coulomb_levels=(1.25, 1.5, 2.0, 3.0, 4.0, 5.0), *, ff_gain: floa
 
 
 def _simulated_harmonics(cases, harmonics, simulate_options):
-    from ..friction import Coulomb
-    from ..hosidf import analyze_simulation
-    from ..simulate import simulate_batch
+    from shaketable_lab.friction import Coulomb
+    from shaketable_lab.hosidf import analyze_simulation
+    from shaketable_lab.simulation import simulate_batch
 
     ffs = [_validate.nonnegative("ff_gain", ff) for _, ff in cases]
     frictions = [Coulomb(_validate.nonnegative("coulomb_a", fc)) for fc, _ in cases]
@@ -98,7 +98,7 @@ def harmonic_table(cases=((2.0, 0.0), (2.0, 1.0), (0.5, 0.0), (1.0, 4.0)), *,
     stick_model : bool
         Predict with the stick phase modelled (:func:`predicted_spectrum`).
     **simulate_options
-        Passed to :func:`shaketable_lab.simulate.simulate_batch` (``noise_m``,
+        Passed to :func:`shaketable_lab.simulation.simulate_batch` (``noise_m``,
         ``seed``, ``periods``, ``amplitude_m``, ``f0_hz`` …).
 
     Returns
@@ -147,7 +147,7 @@ def fundamental_table(cases=((0.0, 0.0), (0.5, 0.0), (2.0, 0.0), (5.0, 0.0)),
     cases : sequence of (float, float)
         ``(F_c, FF)`` pairs, A.
     **simulate_options
-        Passed to :func:`shaketable_lab.simulate.simulate_batch` (``amplitude_m``,
+        Passed to :func:`shaketable_lab.simulation.simulate_batch` (``amplitude_m``,
         ``f0_hz``, ``gains``, ``periods`` …; noise-free by default).
 
     Returns
@@ -192,7 +192,7 @@ def harmonic_formula_error(coulomb_levels, *, ff_gain: float = 0.0, harmonics: i
     stick_model : bool
         Predict with the stick phase modelled.
     **simulate_options
-        Passed to :func:`shaketable_lab.simulate.simulate_batch`.
+        Passed to :func:`shaketable_lab.simulation.simulate_batch`.
 
     Returns
     -------

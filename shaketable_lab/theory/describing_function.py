@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from .. import _validate
+from shaketable_lab import _validate
 
 __all__ = ["sign_fourier_coefficients", "sign_describing_function", "sign_hosidf"]
 

@@ -15,11 +15,11 @@ import math
 
 import numpy as np
 
-from .. import _validate
-from ..control_design import PAPER_GAINS, PDGains
-from .describing_function import sign_fourier_coefficients
-from .loop import _gains, _tracking_response, process_sensitivity
-from .sticking import _net_level, _reversal_acceleration, stick_time_s
+from shaketable_lab import _validate
+from shaketable_lab.model.control_design import PAPER_GAINS, PDGains
+from shaketable_lab.theory.describing_function import sign_fourier_coefficients
+from shaketable_lab.theory.loop import _gains, _tracking_response, process_sensitivity
+from shaketable_lab.theory.sticking import _net_level, _reversal_acceleration, stick_time_s
 
 __all__ = ["predicted_harmonics", "friction_waveform", "predicted_spectrum"]
 

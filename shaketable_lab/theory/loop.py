@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..control_design import PAPER_GAINS, PDGains
+from shaketable_lab.model.control_design import PAPER_GAINS, PDGains
 
 __all__ = ["process_sensitivity", "tracking_response"]
 

@@ -16,9 +16,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _validate
-from ..control_design import PAPER_GAINS, PDGains
-from .loop import _gains
+from shaketable_lab import _validate
+from shaketable_lab.model.control_design import PAPER_GAINS, PDGains
+from shaketable_lab.theory.loop import _gains
 
 __all__ = ["stick_threshold_a", "sticks_at_reversal", "stick_current_a", "no_stick_ff_a",
            "stick_time_s", "stick_ramp_current_a", "StickPhases", "measured_sticks"]
@@ -279,7 +279,7 @@ def measured_sticks(result, *, skip_periods: int = 1) -> StickPhases:
     Parameters
     ----------
     result : SimulationResult
-        A run of :func:`shaketable_lab.simulate.simulate` (or one row of a
+        A run of :func:`shaketable_lab.simulation.simulate` (or one row of a
         batch) that holds ``x`` and ``i``.
     skip_periods : int
         Periods skipped at the start (the transient; default 1).  A stick

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _validate
-from ..hosidf import HarmonicAnalysis
+from shaketable_lab import _validate
+from shaketable_lab.hosidf import HarmonicAnalysis
 
 __all__ = ["COST_LABELS", "COST_METHODS", "hosidf_cost", "zero_cost_band"]
 

@@ -12,11 +12,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 import numpy as np
 
-from ..control_design import PDGains
-from ..hosidf import HarmonicAnalysis, analyze_simulation
-from ..simulate import SimulationResult, simulate_batch
-from ._digits import _g4
-from .costs import hosidf_cost
+from shaketable_lab.model.control_design import PDGains
+from shaketable_lab.hosidf import HarmonicAnalysis, analyze_simulation
+from shaketable_lab.simulation import SimulationResult, simulate_batch
+from shaketable_lab.tuning._digits import _g4
+from shaketable_lab.tuning.costs import hosidf_cost
 
 __all__ = ["BandPrediction", "predicted_band_half_width", "FeedforwardResidual",
            "feedforward_residual", "cost_shape_rows"]
@@ -73,8 +73,8 @@ def predicted_band_half_width(analysis: HarmonicAnalysis, *,
     >>> p.binding_harmonic, bool(1e-4 < p.half_width_a < 3e-3)
     (3, True)
     """
-    from .. import theory
-    from ..control_design import PAPER_GAINS
+    from shaketable_lab import theory
+    from shaketable_lab.model.control_design import PAPER_GAINS
 
     if analysis.Y.ndim != 1:
         raise ValueError("predicted_band_half_width needs a single record, not a batch")
@@ -162,7 +162,7 @@ def feedforward_residual(result: SimulationResult, *, harmonics: int = 10,
     Parameters
     ----------
     result : SimulationResult
-        One run of :func:`~shaketable_lab.simulate.simulate` with a sine reference.
+        One run of :func:`~shaketable_lab.simulation.simulate` with a sine reference.
     harmonics, skip_periods, eta
         As for :func:`~shaketable_lab.hosidf.analyze_simulation`.
 
@@ -177,8 +177,8 @@ def feedforward_residual(result: SimulationResult, *, harmonics: int = 10,
     >>> bool(abs(res.predicted_m[3] / res.measured_m[3] - 1) < 0.01)
     True
     """
-    from .. import theory
-    from ..hosidf import analyze_harmonics, cut_periods
+    from shaketable_lab import theory
+    from shaketable_lab.hosidf import analyze_harmonics, cut_periods
 
     s = result.settings
     if s.f0_hz is None:
@@ -230,7 +230,7 @@ def cost_shape_rows(ff_gains, *, harmonics: int = 10, eta: float = 0.95, **simul
     harmonics, eta
         As for :func:`~shaketable_lab.hosidf.analyze_simulation`.
     **simulation
-        Model options of :func:`~shaketable_lab.simulate.simulate_batch`; the
+        Model options of :func:`~shaketable_lab.simulation.simulate_batch`; the
         formula uses the friction's Coulomb level and the loop's gains.
 
     Returns
@@ -239,8 +239,8 @@ def cost_shape_rows(ff_gains, *, harmonics: int = 10, eta: float = 0.95, **simul
         Keys ``FF_A``, ``J_sum``, ``J_sum_formula``, ``difference_pct``, ``J_paper``,
         ``N_K`` and ``significant``.
     """
-    from .. import theory
-    from ..friction import Coulomb
+    from shaketable_lab import theory
+    from shaketable_lab.friction import Coulomb
 
     if "ff_gains" in simulation or "store" in simulation:
         raise ValueError("cost_shape_rows sets ff_gains and store itself")

@@ -26,10 +26,10 @@ from typing import Callable
 
 import numpy as np
 
-from .. import _validate
-from ..hosidf import DEFAULT_FLOOR_RATIO, MIN_MOTION_RATIO, analyze_simulation
-from ..simulate import LoopSettings, simulate_batch
-from .costs import _check_method, _cost_table, hosidf_cost, zero_cost_band
+from shaketable_lab import _validate
+from shaketable_lab.hosidf import DEFAULT_FLOOR_RATIO, MIN_MOTION_RATIO, analyze_simulation
+from shaketable_lab.simulation import LoopSettings, simulate_batch
+from shaketable_lab.tuning.costs import _check_method, _cost_table, hosidf_cost, zero_cost_band
 
 __all__ = ["TuningResult", "tune_feedforward", "coarse_grid", "refinement_interval",
            "refinement_points", "choose_optimum", "batch_costs"]
@@ -238,7 +238,7 @@ def batch_costs(ff_gains, *, method: str = "paper", harmonics: int = 10, eta: fl
     harmonics, eta, skip_periods, floor_ratio
         As for :func:`~shaketable_lab.hosidf.analyze_simulation`.
     **simulation
-        Model options of :func:`~shaketable_lab.simulate.simulate_batch`.
+        Model options of :func:`~shaketable_lab.simulation.simulate_batch`.
 
     Returns
     -------
@@ -297,7 +297,7 @@ class _CostTable:
 def _check_search(ff_min, ff_max, coarse_points, refine_levels, refine_points, method, progress,
                   skip_periods, simulation: dict) -> tuple:
     """The search's options, validated (and the coarse batch's memory checked) before any run."""
-    from ..simulate import MAX_CURRENT_A, run_memory_bytes
+    from shaketable_lab.simulation import MAX_CURRENT_A, run_memory_bytes
 
     ff_min = _validate.nonnegative("ff_min", ff_min)
     ff_max = _validate.positive("ff_max", ff_max)
@@ -367,7 +367,7 @@ def tune_feedforward(*, ff_min: float = 0.0, ff_max: float = 30.0, coarse_points
     progress : callable or None
         Called as ``progress(runs_done, runs_planned)`` after each batch.
     **simulation
-        Model options of :func:`~shaketable_lab.simulate.simulate_batch`
+        Model options of :func:`~shaketable_lab.simulation.simulate_batch`
         (friction, noise_m, seed, f0_hz, periods, fs_hz, …), the same at every FF.
 
     Returns

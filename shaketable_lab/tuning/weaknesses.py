@@ -13,11 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..hosidf import analyze_simulation
-from ..simulate import simulate_batch
-from ._digits import _g4
-from .costs import COST_METHODS, hosidf_cost
-from .search import TuningResult, tune_feedforward
+from shaketable_lab.hosidf import analyze_simulation
+from shaketable_lab.simulation import simulate_batch
+from shaketable_lab.tuning._digits import _g4
+from shaketable_lab.tuning.costs import COST_METHODS, hosidf_cost
+from shaketable_lab.tuning.search import TuningResult, tune_feedforward
 
 __all__ = ["cost_weakness_examples", "cost_across_seeds", "optimum_by_method", "SeedStudy",
            "significance_across_seeds"]
@@ -41,7 +41,7 @@ def cost_weakness_examples() -> dict:
     >>> ex["division_by_NK"]["paper"][1] < ex["division_by_NK"]["paper"][0]
     True
     """
-    from ..hosidf import analyze_harmonics
+    from shaketable_lab.hosidf import analyze_harmonics
 
     fs, f0, N = 200.0, 1.0, 6
     t = np.arange(int(fs * (N + 1))) / fs
@@ -84,14 +84,14 @@ def cost_across_seeds(ff_gain: float, seeds=range(8), *, method: str = "paper",
     method, harmonics, eta
         As for :func:`hosidf_cost` and the analysis.
     **simulation
-        Model options of :func:`~shaketable_lab.simulate.simulate`.
+        Model options of :func:`~shaketable_lab.simulation.simulate`.
 
     Returns
     -------
     numpy.ndarray
         One cost per seed.
     """
-    from ..simulate import simulate
+    from shaketable_lab.simulation import simulate
 
     costs = []
     for seed in seeds:
@@ -184,7 +184,7 @@ def significance_across_seeds(ff_gain: float, seeds=range(8), *, harmonics: int 
     harmonics, eta
         As for :func:`~shaketable_lab.hosidf.analyze_simulation`.
     **simulation
-        Model options of :func:`~shaketable_lab.simulate.simulate_batch`
+        Model options of :func:`~shaketable_lab.simulation.simulate_batch`
         (friction, noise_m, periods, …).
 
     Returns

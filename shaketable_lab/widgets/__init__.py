@@ -33,8 +33,9 @@ import os
 
 import numpy as np
 
-from .explorer import CONTROLS, ETA_CHOICES, FILTER_CHOICES, LabExplorer, show_ff_study, show_lab
-from .model import FS_HZ, LabModel, LabNote, LabSettings, LabView, allowed_f0
+from shaketable_lab.widgets.explorer import (CONTROLS, ETA_CHOICES, FILTER_CHOICES, LabExplorer,
+                                             show_ff_study, show_lab)
+from shaketable_lab.widgets.model import FS_HZ, LabModel, LabNote, LabSettings, LabView, allowed_f0
 
 __all__ = ["LabSettings", "LabModel", "LabView", "LabNote", "LabExplorer", "allowed_f0",
            "STATIC_GRIDS", "FRAME_BUDGET", "STATIC_DPI", "frame_alt_texts", "render_static_frames",
@@ -98,7 +99,7 @@ def _format_value(value: float, field: str) -> str:
 
 def _frames(name: str, figure=None):
     """Yield ``(index, values, view, figure)`` for every frame of a grid, the figure updated."""
-    from .figure import LabFigure
+    from shaketable_lab.widgets.figure import LabFigure
 
     spec = STATIC_GRIDS[name]
     axes = spec["axes"]

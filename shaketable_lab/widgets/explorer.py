@@ -26,7 +26,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from .model import LabModel, LabSettings, LabView, allowed_f0, format_cost
+from shaketable_lab.widgets.model import LabModel, LabSettings, LabView, allowed_f0, format_cost
 
 __all__ = ["CONTROLS", "Control", "ETA_CHOICES", "FF_FIELD", "FILTER_CHOICES", "LabExplorer", "show_lab",
            "show_ff_study"]
@@ -210,7 +210,7 @@ def _a11y_html() -> str:
 
 def _simulator_state() -> str:
     """``"loaded"`` (compiled in this process), ``"cached"`` (on disk) or ``"cold"`` (to compile)."""
-    from .. import _kernel
+    from shaketable_lab.simulation import _kernel
 
     dispatcher = _kernel.closed_loop_serial
     if dispatcher.signatures:
@@ -312,7 +312,7 @@ class _NumberControl:
 
 def _metrics_html(view: LabView) -> str:
     m0, m1 = view.uncompensated.metrics(), view.compensated.metrics()
-    from ..tuning import hosidf_cost
+    from shaketable_lab.tuning import hosidf_cost
 
     with np.errstate(all="ignore"):
         j0 = float(hosidf_cost(view.analysis_uncompensated))
@@ -379,9 +379,9 @@ class LabExplorer:
                  debounce_s: float = 0.01, static_grid: str = "lab-friction"):
         import ipywidgets as w
 
-        from . import STATIC_GRIDS
-        from .figure import LabFigure
-        from .. import _validate
+        from shaketable_lab.widgets import STATIC_GRIDS
+        from shaketable_lab.widgets.figure import LabFigure
+        from shaketable_lab import _validate
 
         if controls not in ("all", "ff"):
             raise ValueError(f"controls must be 'all' or 'ff', got {controls!r}")
@@ -670,7 +670,7 @@ class LabExplorer:
 
     # -- display ---------------------------------------------------------------------------
     def _repr_mimebundle_(self, **kwargs):
-        from . import static_fallback_html
+        from shaketable_lab.widgets import static_fallback_html
 
         bundle = self.widget._repr_mimebundle_(**kwargs)
         data, meta = bundle if isinstance(bundle, tuple) else (bundle, {})

@@ -18,8 +18,8 @@ import io
 
 import numpy as np
 
-from ..figures import ExplorerFigure
-from ..style import COLORS, figure_style
+from shaketable_lab.figures import ExplorerFigure
+from shaketable_lab.figures.style import COLORS, figure_style
 
 __all__ = ["LabFigure"]
 

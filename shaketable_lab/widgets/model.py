@@ -14,12 +14,12 @@ from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
-from .. import _validate
-from ..friction import Coulomb
-from ..hosidf import analyze_simulation
-from ..simulate import (MAX_AMPLITUDE_M, MAX_CURRENT_A, MAX_NOISE_M, run_memory_bytes, simulate,
-                        simulate_batch)
-from ..tuning import hosidf_cost, tune_feedforward, zero_cost_band
+from shaketable_lab import _validate
+from shaketable_lab.friction import Coulomb
+from shaketable_lab.hosidf import analyze_simulation
+from shaketable_lab.simulation import (MAX_AMPLITUDE_M, MAX_CURRENT_A, MAX_NOISE_M,
+                                       run_memory_bytes, simulate, simulate_batch)
+from shaketable_lab.tuning import hosidf_cost, tune_feedforward, zero_cost_band
 
 __all__ = ["FS_HZ", "NO_MOTION_FRACTION", "allowed_f0", "LabSettings", "LabNote", "LabView", "LabModel",
            "stage_moves", "format_cost"]
@@ -95,7 +95,7 @@ class LabSettings:
     curve_points: int = 49
 
     def simulation_kwargs(self) -> dict:
-        """Keyword arguments of :func:`~shaketable_lab.simulate.simulate` (without FF)."""
+        """Keyword arguments of :func:`~shaketable_lab.simulation.simulate` (without FF)."""
         return dict(friction=Coulomb(self.coulomb_a), noise_m=self.noise_m, f0_hz=self.f0_hz,
                     amplitude_m=self.amplitude_m, periods=self.periods, fs_hz=FS_HZ,
                     seed=self.seed, derivative_cutoff_hz=self.derivative_cutoff_hz)

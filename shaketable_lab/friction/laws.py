@@ -30,14 +30,14 @@ direction of :math:`i` once it does.
 
   whose steady state is the Stribeck curve above (:math:`b = \\sigma_2`)
   but which also shows presliding, frictional lag, a rate-dependent
-  breakaway force and stick–slip (:mod:`shaketable_lab.friction_experiments`).
+  breakaway force and stick–slip (:mod:`shaketable_lab.friction.experiments`).
   It has no separate sticking rule: a stage "at rest" creeps on the bristle
   spring :math:`\\sigma_0`.
 
 The simulator integrates Coulomb and viscous friction exactly (piecewise
 polynomial or exponential motion); the Stribeck curve has no closed-form
 solution and is integrated by fixed-step RK4 sub-steps; LuGre's stiff bristle
-state by an exponential integrator (see ``shaketable_lab._kernel``).
+state by an exponential integrator (see ``shaketable_lab.simulation._kernel``).
 """
 
 from __future__ import annotations
@@ -46,14 +46,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _validate
+from shaketable_lab import _validate
 
 __all__ = ["Friction", "Coulomb", "Viscous", "Stribeck", "NoFriction", "LuGre",
            "sliding_friction_a", "static_friction_a", "lugre_friction_a"]
 
 
 # The laws, once.  Each is one expression of numpy ufuncs, so it takes scalars or arrays here
-# and compiles unchanged in the simulator's numba kernel (``shaketable_lab._kernel`` wraps these
+# and compiles unchanged in the simulator's numba kernel (``shaketable_lab.simulation._kernel`` wraps these
 # very functions); none calls another, which a compiled function could not do with plain ones.
 # Mutation testing (``make mutation``) leaves them alone: mutmut wraps a mutated function in a
 # Python trampoline that numba cannot compile, which would count as a kill without any test

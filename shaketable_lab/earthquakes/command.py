@@ -15,11 +15,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import _validate
-from ..friction import Coulomb, Friction
-from ..ground_motion import G, GroundMotion
-from ..plant import PAPER_PLANT, PlantParameters
-from ..signals import SampledReference
+from shaketable_lab import _validate
+from shaketable_lab.friction import Coulomb, Friction
+from shaketable_lab.earthquakes.ground_motion import G, GroundMotion
+from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
+from shaketable_lab.simulation.signals import SampledReference
 
 __all__ = ["CommandLimits", "TableCommand", "table_command", "double_integral", "DEFAULT_STROKE_M",
            "MIN_COMMAND_M", "MAX_COMMAND_M"]
@@ -218,7 +218,7 @@ def table_command(motion: GroundMotion, *, fs_hz: float = 10_000.0, scale: float
     fit_stroke : bool
         Choose the largest scale whose displacement peaks at ``stroke_fraction``
         of the stroke (the limits' stroke, or
-        :data:`~shaketable_lab.replay.command.DEFAULT_STROKE_M`), or lower if
+        :data:`~shaketable_lab.earthquakes.command.DEFAULT_STROKE_M`), or lower if
         the velocity, acceleration or current limit would otherwise be passed
         (each then used to the same fraction); excludes ``scale``.
     stroke_fraction : float

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _validate
+from shaketable_lab import _validate
 
 __all__ = ["ResponseSpectrum", "response_spectrum", "default_periods", "SAMPLES_PER_PERIOD"]
 
@@ -125,7 +125,7 @@ def response_spectrum(acceleration, dt_s: float, periods_s=None, damping: float 
     ----------
     acceleration : array_like or GroundMotion
         Acceleration samples (any unit; g gives PSA in g), or a
-        :class:`~shaketable_lab.ground_motion.GroundMotion` (then ``dt_s``
+        :class:`~shaketable_lab.earthquakes.ground_motion.GroundMotion` (then ``dt_s``
         may be ``None``).
     dt_s : float or None
         Sample step, s.
@@ -151,7 +151,7 @@ def response_spectrum(acceleration, dt_s: float, periods_s=None, damping: float 
 
     Examples
     --------
-    >>> from shaketable_lab.ground_motion import el_centro_1940
+    >>> from shaketable_lab.earthquakes.ground_motion import el_centro_1940
     >>> s = response_spectrum(el_centro_1940(), None, [0.5, 1.0, 2.0], damping=0.02)
     >>> np.round(s.psa_g, 3).tolist()  # Chopra: 1.09, 0.610, 0.191
     [1.098, 0.61, 0.191]

@@ -1,7 +1,7 @@
 """A mystery table for practice: a simulated real table whose parameters are hidden.
 
 :class:`MysteryTable` ``(seed)`` is a Shake Table II–class table
-(:data:`~shaketable_lab.tables.SHAKE_TABLE_II`: its encoder, its 15 A
+(:data:`~shaketable_lab.model.tables.SHAKE_TABLE_II`: its encoder, its 15 A
 amplifier, its stroke and acceleration limits) whose moving mass, LuGre
 friction and sensor noise are drawn from a seeded
 :class:`numpy.random.Generator`.  Its :meth:`~MysteryTable.run` gives only
@@ -27,7 +27,7 @@ the same arguments (with the same ``repeat``) the same record, in every
 session, from the library or from
 ``shaketable-lab experiment --mystery SEED``.  The noise realisation depends
 on the table and on ``repeat`` only, so runs that differ in FF differ in FF
-alone (as the rows of :func:`~shaketable_lab.simulate.simulate_batch` do);
+alone (as the rows of :func:`~shaketable_lab.simulation.simulate_batch` do);
 a new ``repeat`` gives a fresh realisation.
 """
 
@@ -37,11 +37,11 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from . import _validate
-from .control_design import PDGains, design_pd
-from .friction import LuGre
-from .io import Record
-from .tables import SHAKE_TABLE_II
+from shaketable_lab import _validate
+from shaketable_lab.model.control_design import PDGains, design_pd
+from shaketable_lab.friction import LuGre
+from shaketable_lab.io import Record
+from shaketable_lab.model.tables import SHAKE_TABLE_II
 
 __all__ = ["MysteryParameters", "MysteryTable", "MASS_FACTOR_RANGE", "COULOMB_RANGE_A",
            "STATIC_RATIO_RANGE", "VISCOUS_RANGE_A_S_PER_M", "NOISE_RANGE_COUNTS"]
@@ -185,7 +185,7 @@ class MysteryTable:
         ValueError
             For a bad value, or a reference beyond the table's limits.
         """
-        from .simulate import simulate
+        from shaketable_lab.simulation import simulate
 
         repeat = _validate.whole_number("repeat", repeat)
         noise_rng = np.random.default_rng([self._seed, repeat])

@@ -23,8 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _validate
-from .signals import as_generator
+from shaketable_lab import _validate
+from shaketable_lab.simulation.signals import as_generator
 
 __all__ = ["G", "GroundMotion", "el_centro_1940", "read_at2", "read_plain", "kanai_tajimi",
            "MAX_PGA_G"]
@@ -115,7 +115,7 @@ _NPTS_DT = [
 
 
 def _read_text(path) -> tuple[str, str]:
-    from .io import check_input_file
+    from shaketable_lab.io import check_input_file
 
     path = check_input_file(str(path), "a ground-motion record (a PEER .AT2 or a text file)")
     try:

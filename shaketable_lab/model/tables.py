@@ -4,8 +4,8 @@ The paper's model is an ideal table: unlimited stroke and current, a
 perfect position sensor.  A :class:`TablePreset` adds what a real table
 has — its encoder resolution, its amplifier's current limit and the stroke,
 velocity and acceleration it can deliver (:class:`TableLimits`) — on top of
-its :class:`~shaketable_lab.plant.PlantParameters`.  Pass one to
-:func:`~shaketable_lab.simulate.simulate` as ``table=`` (or ``--table`` on
+its :class:`~shaketable_lab.model.plant.PlantParameters`.  Pass one to
+:func:`~shaketable_lab.simulation.simulate` as ``table=`` (or ``--table`` on
 the command line); each effect is also available on its own there.
 
 :data:`SHAKE_TABLE_II` is a Quanser Shake Table II–class table, the kind the
@@ -34,7 +34,7 @@ not check velocity (``velocity_m_s=None``); give ``TableLimits(velocity_m_s=…)
 to check one.
 
 The paper's test signal, 10 cm at 1 Hz, exceeds this table's ±76.2 mm
-stroke: with the preset, :func:`~shaketable_lab.simulate.simulate` refuses
+stroke: with the preset, :func:`~shaketable_lab.simulation.simulate` refuses
 it (the default ideal model runs it, as the paper did).
 """
 
@@ -43,8 +43,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from . import _validate
-from .plant import PlantParameters
+from shaketable_lab import _validate
+from shaketable_lab.model.plant import PlantParameters
 
 __all__ = ["STANDARD_GRAVITY_M_S2", "TableLimits", "TablePreset", "SHAKE_TABLE_II", "TABLES",
            "get_table"]

@@ -2,7 +2,7 @@
 
 Opaque white backgrounds (readable in a dark-mode browser or notebook),
 labelled axes with units, one colour per role.  Every figure function of
-:mod:`shaketable_lab.figures` and :mod:`shaketable_lab.diagrams` draws inside
+:mod:`shaketable_lab.figures` and :mod:`shaketable_lab.figures.diagrams` draws inside
 :func:`figure_style` and attaches a one-sentence description of what the
 figure shows, with its key numbers (:func:`set_alt_text`).
 

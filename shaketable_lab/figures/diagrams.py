@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from matplotlib.patches import Circle, FancyArrowPatch, FancyBboxPatch, Polygon, Rectangle
 
-from .result_table import format_number
-from .style import COLORS, figure_style, new_figure, set_alt_text
+from shaketable_lab.result_table import format_number
+from shaketable_lab.figures.style import COLORS, figure_style, new_figure, set_alt_text
 
 __all__ = ["fig1_hosidf_fft", "fig2_tuning_flowchart", "fig3_shake_table", "fig4_block_diagram"]
 
@@ -146,13 +146,13 @@ def fig3_shake_table(plant=None):
     ----------
     plant : PlantParameters or None
         Whose numbers the drawing states (default
-        :data:`~shaketable_lab.plant.PAPER_PLANT`).
+        :data:`~shaketable_lab.model.plant.PAPER_PLANT`).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    from .plant import PAPER_PLANT
+    from shaketable_lab.model.plant import PAPER_PLANT
 
     plant = PAPER_PLANT if plant is None else plant
     pitch, kt = format_number(plant.screw_pitch_m_per_rev, 4), format_number(plant.torque_constant_nm_per_a, 3)

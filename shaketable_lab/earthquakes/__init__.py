@@ -1,4 +1,11 @@
-"""Replaying an earthquake on the table: from a ground motion to a command, and controllers compared.
+"""Earthquakes: ground motions, their response spectra, and their replay on the table.
+
+Four submodules, every public name re-exported here: ``ground_motion`` (El Centro 1940, PEER
+``.AT2`` and plain files, seeded Kanai–Tajimi / Clough–Penzien motion), ``response_spectra``
+(exact piecewise-linear pseudo-acceleration spectra), ``command`` and ``controllers`` (the
+replay, below).
+
+Replaying an earthquake on the table, from a ground motion to a command, and controllers compared.
 
 The chain, each step documented where it happens:
 
@@ -34,20 +41,28 @@ The chain, each step documented where it happens:
    response spectrum against the target's (the scaled record itself, before
    the baseline correction).
 
-The package ``shaketable_lab.replay`` holds two submodules: ``command`` (steps 1–4: the
+The submodule ``command`` holds (steps 1–4: the
 command, its scaling, baseline correction and limits, and the constants
-:data:`~shaketable_lab.replay.command.DEFAULT_STROKE_M`,
-:data:`~shaketable_lab.replay.command.MIN_COMMAND_M` and
-:data:`~shaketable_lab.replay.command.MAX_COMMAND_M`) and ``controllers`` (steps 5–6: the
-controllers, ILC, :data:`~shaketable_lab.replay.controllers.CONTROLLERS` and the spectrum
-comparisons); every public name is re-exported here.
+:data:`~shaketable_lab.earthquakes.command.DEFAULT_STROKE_M`,
+:data:`~shaketable_lab.earthquakes.command.MIN_COMMAND_M` and
+:data:`~shaketable_lab.earthquakes.command.MAX_COMMAND_M`);  ``controllers`` (steps 5–6: the
+controllers, ILC, :data:`~shaketable_lab.earthquakes.controllers.CONTROLLERS` and the spectrum
+comparisons).
 """
 
-from .command import (DEFAULT_STROKE_M, MAX_COMMAND_M, MIN_COMMAND_M, CommandLimits,
-                      TableCommand, double_integral, table_command)
-from .controllers import (CONTROLLERS, RatioStudy, ReplayResult, compare_controllers, ilc_update,
-                          replay, spectrum_ratio_study)
+from shaketable_lab.earthquakes.ground_motion import (G, MAX_PGA_G, GroundMotion, el_centro_1940,
+                                                     kanai_tajimi, read_at2, read_plain)
+from shaketable_lab.earthquakes.response_spectra import (SAMPLES_PER_PERIOD, ResponseSpectrum,
+                                                         default_periods, response_spectrum)
+from shaketable_lab.earthquakes.command import (DEFAULT_STROKE_M, MAX_COMMAND_M, MIN_COMMAND_M,
+                                                CommandLimits, TableCommand, double_integral,
+                                                table_command)
+from shaketable_lab.earthquakes.controllers import (CONTROLLERS, RatioStudy, ReplayResult,
+                                                    compare_controllers, ilc_update, replay,
+                                                    spectrum_ratio_study)
 
-__all__ = ["CommandLimits", "TableCommand", "table_command", "double_integral", "ReplayResult",
+__all__ = ["G", "MAX_PGA_G", "GroundMotion", "el_centro_1940", "kanai_tajimi", "read_at2",
+           "read_plain", "ResponseSpectrum", "response_spectrum", "default_periods",
+           "SAMPLES_PER_PERIOD", "CommandLimits", "TableCommand", "table_command", "double_integral", "ReplayResult",
            "replay", "ilc_update", "compare_controllers", "spectrum_ratio_study", "RatioStudy",
            "CONTROLLERS", "DEFAULT_STROKE_M", "MIN_COMMAND_M", "MAX_COMMAND_M"]

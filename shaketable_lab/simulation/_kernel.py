@@ -1,9 +1,9 @@
-"""The compiled inner loop of :mod:`shaketable_lab.simulate` (numba).
+"""The compiled inner loop of :mod:`shaketable_lab.simulation` (numba).
 
-Imported lazily by :func:`shaketable_lab.simulate.simulate` so that
+Imported lazily by :func:`shaketable_lab.simulation.simulate` so that
 ``import shaketable_lab`` does not pay for numba; the compiled code is cached
 on disk after the first call, stamped by this file *and* ``friction.py``,
-whose laws it inlines (:mod:`shaketable_lab._numba_cache`): an edit to either
+whose laws it inlines (:mod:`shaketable_lab.simulation._numba_cache`): an edit to either
 recompiles.
 
 Per controller sample :math:`k` (period :math:`T = 1/f_s`):
@@ -48,7 +48,7 @@ is stiff while sliding (:math:`\\lambda h` up to about 50 at 10 kHz), so
 
 The scheme is second order in :math:`h` whatever :math:`\\lambda h`; the
 number of sub-steps is chosen by the caller from the presliding spring and
-the bristle damping (see ``shaketable_lab.simulate``).
+the bristle damping (see ``shaketable_lab.simulation``).
 """
 
 import math
@@ -56,8 +56,8 @@ import math
 import numpy as np
 from numba import prange
 
-from . import friction as _law
-from ._numba_cache import jit as _jit
+from shaketable_lab.friction import laws as _law
+from shaketable_lab.simulation._numba_cache import jit as _jit
 
 # Every file whose code the kernel compiles: the cache is stale when any of them changes.
 SOURCES = (__file__, _law.__file__)

@@ -19,7 +19,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import _validate
+from shaketable_lab import _validate
 
 __all__ = ["SineReference", "SampledReference", "uniform_noise", "as_generator"]
 

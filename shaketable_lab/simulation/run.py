@@ -12,7 +12,7 @@ and :math:`i` is computed at every controller sample and held until the
 next (zero-order hold).  Between samples the plant is integrated exactly:
 the instants where the velocity reaches zero, and whether the stage then
 sticks (:math:`|i| \\le F_s`) or reverses, are solved for inside the sample
-rather than rounded to the grid (see ``shaketable_lab._kernel``).
+rather than rounded to the grid (see ``shaketable_lab.simulation._kernel``).
 
 :func:`simulate` runs one configuration; :func:`simulate_batch` runs many
 feedforward gains and friction levels on one reference and one noise
@@ -20,7 +20,7 @@ realisation, as the tuning and the sliders need.
 
 A real table (all off by default: the paper's ideal model).  Each effect is
 one keyword argument, and ``table=`` switches on a preset's
-(:mod:`shaketable_lab.tables`):
+(:mod:`shaketable_lab.model.tables`):
 
 * ``encoder_resolution_m=q`` — the controller sees the position rounded to
   the nearest multiple of :math:`q`, :math:`y = q\\,\\mathrm{round}((x+n)/q)`:
@@ -32,7 +32,7 @@ one keyword argument, and ``table=`` switches on a preset's
   the plant at sample :math:`k+N` (zero before); the loop's stability is
   checked with the delay (:func:`delayed_loop_poles`);
 * ``limits`` — a reference whose position, velocity or acceleration peak
-  exceeds :class:`~shaketable_lab.tables.TableLimits` is refused before the
+  exceeds :class:`~shaketable_lab.model.tables.TableLimits` is refused before the
   run; the limits' current, if any, is the current limit.
 
 LuGre friction (:class:`~shaketable_lab.friction.LuGre`) is integrated with
@@ -55,14 +55,16 @@ from typing import Sequence
 
 import numpy as np
 
-from . import _validate
-from .control_design import (PAPER_GAINS, PDGains, derivative_filter_coefficient, design_pd,
-                             is_sampled_loop_stable, minimum_stable_sample_rate)
-from .control_design import _characteristic as _delayed_characteristic  # with delay_samples
-from .friction import Coulomb, Friction, LuGre
-from .plant import PAPER_PLANT, PlantParameters
-from .signals import SampledReference, SineReference, uniform_noise
-from .tables import TableLimits, TablePreset, get_table
+from shaketable_lab import _validate
+from shaketable_lab.model.control_design import (PAPER_GAINS, PDGains,
+                                                 derivative_filter_coefficient, design_pd,
+                                                 is_sampled_loop_stable, minimum_stable_sample_rate)
+# the characteristic polynomial with delay_samples
+from shaketable_lab.model.control_design import _characteristic as _delayed_characteristic
+from shaketable_lab.friction import Coulomb, Friction, LuGre
+from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
+from shaketable_lab.simulation.signals import SampledReference, SineReference, uniform_noise
+from shaketable_lab.model.tables import TableLimits, TablePreset, get_table
 
 FF_SIGN_SOURCES = ("reference", "measured")
 """Where the friction feedforward's sign can come from (see :class:`LoopSettings`)."""
@@ -403,7 +405,7 @@ def delayed_loop_poles(gains: PDGains | None = None, fs_hz: float = 10_000.0,
     the loop gain gains a factor :math:`z^{-N}` and the characteristic
     polynomial becomes :math:`D_c(z)(z-1)^2 z^N + \\tfrac{T^2}{2K_f}(z+1)N_c(z)`
     (for N = 0 that of
-    :func:`~shaketable_lab.control_design.sampled_characteristic_polynomial`,
+    :func:`~shaketable_lab.model.control_design.sampled_characteristic_polynomial`,
     which does not model a delay).
 
     Parameters
@@ -616,7 +618,7 @@ def _reference_peaks(reference, n: int, fs_hz: float) -> tuple[float, float, flo
 
 def _unstable_loop_error(gains, fs_hz, derivative_cutoff_hz) -> ValueError:
     """Why the sampled loop is unstable at ``fs_hz``: too low a rate, too high, or the filter."""
-    from .control_design import minimum_stable_derivative_cutoff
+    from shaketable_lab.model.control_design import minimum_stable_derivative_cutoff
 
     gain_text = f"with K_P = {gains.K_P:.4g}, K_D = {gains.K_D:.4g}"
     if derivative_cutoff_hz is not None and is_sampled_loop_stable(gains, fs_hz, None):
@@ -803,7 +805,7 @@ def _check_ff_gains(ff_gains) -> np.ndarray:
 def _run(settings: LoopSettings, seed: int | np.random.Generator, ff_gains: np.ndarray,
          frictions: Sequence[Friction], store: tuple[str, ...], stribeck_substeps: int,
          lugre_substeps: int | None = None) -> tuple[np.ndarray, np.ndarray, dict]:
-    from . import _kernel  # numba is imported here, not with the package
+    from shaketable_lab.simulation import _kernel  # numba is imported here, not with the package
 
     n = settings.n_samples
     t, r, rdot, rddot = settings.reference.sample(n, settings.fs_hz)
@@ -880,7 +882,7 @@ def simulate(*, ff_gain: float = 0.0, friction: Friction | None = None,
     fs_hz : float
         Controller sample rate, Hz (default 10 kHz): a whole multiple of f0,
         at least 2·f0, and high enough for the sampled loop to be stable
-        (:func:`~shaketable_lab.control_design.minimum_stable_sample_rate`).
+        (:func:`~shaketable_lab.model.control_design.minimum_stable_sample_rate`).
     noise_m : float
         Sensor noise amplitude a >= 0, m: uniform on (-a, a), one draw per
         sample, added to the true position before any encoder rounding.
@@ -900,11 +902,11 @@ def simulate(*, ff_gain: float = 0.0, friction: Friction | None = None,
     plant : PlantParameters or None
         Plant parameters (default: the table's, or the paper's).
     gains : PDGains or None
-        PD gains (default: :func:`~shaketable_lab.control_design.design_pd` for ``plant``).
+        PD gains (default: :func:`~shaketable_lab.model.control_design.design_pd` for ``plant``).
     stribeck_substeps : int
         RK4 sub-steps per sample for Stribeck friction (others are exact).
     table : TablePreset, str or None
-        A real table (:mod:`shaketable_lab.tables`, e.g. ``"stii"``): its
+        A real table (:mod:`shaketable_lab.model.tables`, e.g. ``"stii"``): its
         plant, encoder resolution, current limit and limits are used for
         every one of those options left at ``None``.  Default ``None``: the
         paper's ideal table.

@@ -3,7 +3,7 @@
 Canudas de Wit, Olsson, Åström and Lischinsky (IEEE TAC 40(3), 1995) show
 what their dynamic model does that a static friction curve cannot.  These
 functions repeat their four experiments on the stage (mass :math:`K_f`, in
-the current-equivalent units of :mod:`shaketable_lab.simulate`, so forces
+the current-equivalent units of :mod:`shaketable_lab.simulation`, so forces
 are in A) without the controller:
 
 * :func:`presliding` — a force below breakaway, raised and lowered: the
@@ -34,9 +34,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _validate
-from .friction import LuGre
-from .plant import PAPER_PLANT
+from shaketable_lab import _validate
+from shaketable_lab.friction import LuGre
+from shaketable_lab.model.plant import PAPER_PLANT
 
 __all__ = ["OpenLoopRun", "LagLoop", "Breakaway", "run_open_loop", "presliding",
            "frictional_lag", "breakaway_force", "stick_slip"]

@@ -14,18 +14,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import _validate
-from ..friction import Coulomb, Friction
-from ..ground_motion import G
-from ..spectra import ResponseSpectrum, default_periods, response_spectrum
-from .command import TableCommand, table_command
+from shaketable_lab import _validate
+from shaketable_lab.friction import Coulomb, Friction
+from shaketable_lab.earthquakes.ground_motion import G
+from shaketable_lab.earthquakes.response_spectra import (ResponseSpectrum, default_periods,
+                                                         response_spectrum)
+from shaketable_lab.earthquakes.command import TableCommand, table_command
 
 __all__ = ["ReplayResult", "replay", "ilc_update", "compare_controllers", "spectrum_ratio_study",
            "RatioStudy", "CONTROLLERS"]
 
 
 CONTROLLERS = ("pd", "friction-ff", "friction-ff+acceleration", "ilc")
-"""The controllers :func:`~shaketable_lab.replay.compare_controllers` runs, in order."""
+"""The controllers :func:`~shaketable_lab.earthquakes.compare_controllers` runs, in order."""
 
 
 def ilc_update(drive_m, error_m, *, fs_hz: float, learning_gain: float = 1.0,
@@ -80,7 +81,7 @@ class ReplayResult:
     Attributes
     ----------
     controller : str
-        Name (one of :data:`~shaketable_lab.replay.controllers.CONTROLLERS` or a description).
+        Name (one of :data:`~shaketable_lab.earthquakes.controllers.CONTROLLERS` or a description).
     t_s, target_m, x_m, y_m, i_a : numpy.ndarray
         Time, command, true and measured position, current.
     acceleration_m_s2 : numpy.ndarray
@@ -182,14 +183,14 @@ def replay(command: TableCommand, *, ff_gain: float = 0.0, acceleration_ff: bool
     controller : str or None
         Name for tables (default: derived from the options).
     **model
-        Further options of :func:`~shaketable_lab.simulate.simulate` (plant,
+        Further options of :func:`~shaketable_lab.simulation.simulate` (plant,
         gains, derivative_cutoff_hz, ...).
 
     Returns
     -------
     ReplayResult
     """
-    from ..simulate import simulate
+    from shaketable_lab.simulation import simulate
 
     if not isinstance(command, TableCommand):
         raise TypeError(f"command must be a TableCommand (see table_command), got "
@@ -237,7 +238,7 @@ def replay(command: TableCommand, *, ff_gain: float = 0.0, acceleration_ff: bool
 
 def compare_controllers(command: TableCommand, *, ff_gain: float = 2.0, ilc_iterations: int = 6,
                         **options) -> dict:
-    """The four controllers of :data:`~shaketable_lab.replay.controllers.CONTROLLERS` on one command.
+    """The four controllers of :data:`~shaketable_lab.earthquakes.controllers.CONTROLLERS` on one command.
 
     ``"ilc"`` is PD + friction FF + acceleration FF with ``ilc_iterations``
     runs of drive correction.
@@ -255,7 +256,7 @@ def compare_controllers(command: TableCommand, *, ff_gain: float = 2.0, ilc_iter
     Returns
     -------
     dict of str to ReplayResult
-        Keyed by :data:`~shaketable_lab.replay.controllers.CONTROLLERS`.
+        Keyed by :data:`~shaketable_lab.earthquakes.controllers.CONTROLLERS`.
     """
     return {
         "pd": replay(command, controller="PD", **options),
@@ -318,7 +319,7 @@ def spectrum_ratio_study(pga_g=(0.05, 0.1, 0.2, 0.3), frictions_a=(1.0, 2.0, 3.0
     -------
     RatioStudy
     """
-    from ..ground_motion import kanai_tajimi
+    from shaketable_lab.earthquakes.ground_motion import kanai_tajimi
 
     pgas = np.asarray(pga_g, dtype=float)
     fcs = np.asarray(frictions_a, dtype=float)

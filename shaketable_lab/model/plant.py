@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _validate
+from shaketable_lab import _validate
 
 __all__ = ["PlantParameters", "PAPER_PLANT", "open_loop_gain", "plant_transfer_function",
            "zoh_second_difference", "identify_open_loop_gain"]

@@ -23,7 +23,7 @@ Because the D term acts on the error, the reference also passes through it:
 are placed as specified, but the step overshoot is about 19 % instead of the
 2.8 % that :math:`\\zeta = 0.75` promises for the target.
 
-Sampled loop.  The controller of :mod:`shaketable_lab.simulate` runs at
+Sampled loop.  The controller of :mod:`shaketable_lab.simulation` runs at
 :math:`f_s` with a backward-difference derivative (optionally low-pass
 filtered) and a zero-order hold; :func:`sampled_loop_poles` gives its exact
 discrete poles, :func:`jury_conditions` the four Jury conditions of its cubic,
@@ -48,8 +48,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import _validate
-from .plant import PAPER_PLANT, PlantParameters
+from shaketable_lab import _validate
+from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
 
 __all__ = [
     "PDGains",
