@@ -38,8 +38,7 @@ from shaketable_lab import PAPER_GAINS, NoFriction, simulate
 from shaketable_lab._validate import ParameterError
 from shaketable_lab.io import read_record, write_csv, write_record
 
-ssim = importlib.import_module("shaketable_lab.simulation")  # the module (the package's
-# ``simulate`` attribute is the function)
+ssim = importlib.import_module("shaketable_lab.simulation.run")  # where simulate checks its loop
 
 # ---------------------------------------------------------------------------------------------
 # reading

@@ -1,7 +1,7 @@
 """The compiled kernel never runs stale code: its cache is stamped by every source it inlines.
 
 numba's own ``cache=True`` stamps a function with its defining file only; the kernel
-(``_kernel.py``) inlines the friction laws of ``friction.py``. Here a copy of the package has
+(``_kernel.py``) inlines the friction laws of ``friction/laws.py``. Here a copy of the package has
 its cache warmed, then a law is edited in the copy: the next run must use the edited law
 (a viscous term doubled in the law gives what the unedited law gives with b doubled).
 """
@@ -37,13 +37,13 @@ def _run(package_root: Path, b: float):
 
 def test_every_cached_kernel_function_is_stamped_by_the_friction_laws_too():
     from shaketable_lab.simulation import _kernel
-    from shaketable_lab import friction
+    from shaketable_lab.friction import laws as friction
 
     stamped = [v for v in vars(_kernel).values() if hasattr(v, "_cache") and hasattr(v, "py_func")]
     assert len(stamped) >= 10
     for dispatcher in stamped:
         sources = {Path(s).name for s in dispatcher._cache.sources}
-        assert {"_kernel.py", "friction.py"} <= sources, dispatcher.py_func.__name__
+        assert {"_kernel.py", "laws.py"} <= sources, dispatcher.py_func.__name__
     assert Path(friction.__file__).name in {Path(s).name for s in _kernel.SOURCES}
 
 
@@ -53,7 +53,7 @@ def test_an_edited_law_is_what_a_warm_cache_runs(tmp_path):
                     ignore=shutil.ignore_patterns("__pycache__"))
     before = _run(copy, 5.0)           # warms the copy's cache
     doubled_b = _run(copy, 10.0)       # the same code with b doubled (same cache entry)
-    law = copy / "shaketable_lab" / "friction.py"
+    law = copy / "shaketable_lab" / "friction" / "laws.py"
     text = law.read_text()
     assert text.count("+ viscous_a_s_per_m * velocity_m_s)") == 1
     law.write_text(text.replace("+ viscous_a_s_per_m * velocity_m_s)", "+ 2.0 * viscous_a_s_per_m * velocity_m_s)"))

@@ -1,7 +1,7 @@
 """Mutation testing of the numba kernel and the friction laws it compiles, which mutmut cannot reach.
 
 mutmut replaces each function by a Python trampoline that numba cannot compile, so
-``shaketable_lab/simulation/_kernel.py`` and the three law functions of ``shaketable_lab/friction.py``
+``shaketable_lab/simulation/_kernel.py`` and the three law functions of ``shaketable_lab/friction/laws.py``
 (between ``# pragma: no mutate start/end``) are left out of ``make mutation``'s mutmut run.
 This script mutates them the same way by hand: each entry of :data:`MUTATIONS` is one small,
 plausible change (a sign, a factor, a dropped term, an off-by-one) to one line.  For each, it
@@ -53,7 +53,7 @@ class Mutation:
     note: str = ""  # what a survivor changes, measured, when it is not equivalent
 
 
-K, F = "shaketable_lab/simulation/_kernel.py", "shaketable_lab/friction.py"
+K, F = "shaketable_lab/simulation/_kernel.py", "shaketable_lab/friction/laws.py"
 MUTATIONS = [
     # the controller
     Mutation(K, "y = quantum * math.floor(y / quantum + 0.5)", "y = quantum * math.floor(y / quantum)",
@@ -118,7 +118,7 @@ MUTATIONS = [
              "the LuGre position update by Euler"),
     Mutation(K, "        return (1.0 - y * (0.5 - y * (1.0 / 6.0", "        return (1.0 - y * (0.5 - y * (1.0 / 3.0",
              "a Taylor coefficient of phi_1"),
-    # the laws (friction.py, compiled by the kernel)
+    # the laws (friction/laws.py, compiled by the kernel)
     Mutation(F, "/ stribeck_velocity_m_s) ** 2))", "/ stribeck_velocity_m_s) ** 1))",
              "the Stribeck exponent 2 → 1"),
     Mutation(F, "            + viscous_a_s_per_m * velocity_m_s)", "            - viscous_a_s_per_m * velocity_m_s)",

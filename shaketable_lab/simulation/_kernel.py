@@ -2,7 +2,7 @@
 
 Imported lazily by :func:`shaketable_lab.simulation.simulate` so that
 ``import shaketable_lab`` does not pay for numba; the compiled code is cached
-on disk after the first call, stamped by this file *and* ``friction.py``,
+on disk after the first call, stamped by this file *and* ``friction/laws.py``,
 whose laws it inlines (:mod:`shaketable_lab.simulation._numba_cache`): an edit to either
 recompiles.
 
@@ -65,7 +65,7 @@ SOURCES = (__file__, _law.__file__)
 LAW_EXACT, LAW_STRIBECK, LAW_LUGRE = 0, 1, 2
 
 
-# The friction laws are friction.py's own functions, compiled here (one copy of each law).
+# The friction laws are friction/laws.py's own functions, compiled here (one copy of each law).
 _sliding_friction = _jit(SOURCES, inline="always")(_law.sliding_friction_a)
 _static_friction = _jit(SOURCES, inline="always")(_law.static_friction_a)
 _lugre_friction = _jit(SOURCES, inline="always")(_law.lugre_friction_a)

@@ -2,7 +2,7 @@
 
 ``@njit(cache=True)`` stamps a cached machine-code function with the hash of the file the
 Python function is defined in, and nothing else. The simulator's kernel (``_kernel.py``)
-compiles and inlines the friction laws of ``friction.py``: with numba's stamp, an edit to a
+compiles and inlines the friction laws of ``friction/laws.py``: with numba's stamp, an edit to a
 law leaves the old law running from the cache. :func:`jit` compiles like ``njit`` and gives
 the function a cache whose freshness stamp is the hash of *every* file in ``sources``, so an
 edit to any of them recompiles.
