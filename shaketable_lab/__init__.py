@@ -39,12 +39,12 @@ __all__ = [
 
 TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (a few ms)
 if TYPE_CHECKING:  # what type checkers and IDEs see; at run time __getattr__ loads these
-    from shaketable_lab.model.control_design import PAPER_GAINS, PDGains, design_pd
     from shaketable_lab.friction import Coulomb, Friction, LuGre, NoFriction, Stribeck, Viscous
+    from shaketable_lab.model.control_design import PAPER_GAINS, PDGains, design_pd
     from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
-    from shaketable_lab.simulation.signals import SampledReference, SineReference
-    from shaketable_lab.simulation import simulate, simulate_batch
     from shaketable_lab.model.tables import SHAKE_TABLE_II
+    from shaketable_lab.simulation import simulate, simulate_batch
+    from shaketable_lab.simulation.signals import SampledReference, SineReference
 
 
 def __getattr__(name: str):

@@ -684,9 +684,13 @@ def _cmd_replay(a, out, err):
     import os
 
     from shaketable_lab import _validate
-    from shaketable_lab.earthquakes.ground_motion import (el_centro_1940, kanai_tajimi, read_at2,
-                                                         read_plain)
     from shaketable_lab.earthquakes import CommandLimits, replay, table_command
+    from shaketable_lab.earthquakes.ground_motion import (
+        el_centro_1940,
+        kanai_tajimi,
+        read_at2,
+        read_plain,
+    )
 
     dest = _csv_destination(a)
     if a.record is not None and a.record.lower() == "elcentro":

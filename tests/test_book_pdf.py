@@ -12,7 +12,6 @@ import subprocess
 from pathlib import Path
 
 import pytest
-
 from browser_support import require
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -2,18 +2,15 @@
 
 import io
 import json
+import os
 import subprocess
 import sys
-import pytest
-import os
-import numpy as np
 
-from shaketable_lab.cli import main
+import numpy as np
+import pytest
+
 from shaketable_lab import cli
-from shaketable_lab.friction import Coulomb, LuGre, Stribeck, Viscous
-from shaketable_lab.io import write_csv, write_record
-from shaketable_lab.simulation.signals import SampledReference
-from shaketable_lab.simulation import lugre_substeps_per_sample, simulate
+from shaketable_lab.cli import main
 
 
 def run(*argv, out=None):

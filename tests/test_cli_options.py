@@ -18,8 +18,8 @@ import pytest
 
 from shaketable_lab import LuGre, Stribeck, Viscous, simulate
 from shaketable_lab.cli import main
-from shaketable_lab.model.control_design import design_pd
 from shaketable_lab.measurements import analyze_measurement, read_measurement
+from shaketable_lab.model.control_design import design_pd
 from shaketable_lab.model.plant import PlantParameters
 
 SHORT = ["--periods", "3"]

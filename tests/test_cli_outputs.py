@@ -258,8 +258,8 @@ def replay_lines(d, command, damping="0.05"):
 
 
 def elcentro_command():
-    from shaketable_lab.earthquakes.ground_motion import el_centro_1940
     from shaketable_lab.earthquakes import table_command
+    from shaketable_lab.earthquakes.ground_motion import el_centro_1940
 
     return table_command(el_centro_1940(), fs_hz=1000.0, fit_stroke=True)
 

@@ -24,7 +24,6 @@ no second harmonic, and adding ``c·cos(2ωt)`` gives a second harmonic of exact
 import io
 import json
 import os
-import re
 
 import numpy as np
 import pytest

@@ -1,38 +1,41 @@
 """control_design: PD gains, the closed loop, the sampled loop's poles and limits, the
 derivative filter, and the contracts of its functions (messages naming the parameter)."""
 
+import inspect
 import math
+
 import control
 import numpy as np
 import pytest
-import inspect
 
-from shaketable_lab.model.control_design import (PAPER_GAINS, closed_loop_transfer_function,
-                                                 design_pd, is_sampled_loop_stable,
-                                                 minimum_stable_sample_rate, sampled_loop_poles,
-                                                 second_order_target, step_overshoot_percent,
-                                                 step_response)
-from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
-from shaketable_lab.model.control_design import (JuryConditions, ResonancePeak, closed_loop_peak,
-                                                 derivative_cutoff_for_noise_current,
-                                                 derivative_filter_coefficient,
-                                                 derivative_filter_table, jury_conditions,
-                                                 noise_current_rms, peak_magnitude,
-                                                 sampled_characteristic_polynomial,
-                                                 sampled_closed_loop_transfer_function,
-                                                 sampled_pair_damping,
-                                                 unfiltered_stability_limit_hz)
 from shaketable_lab._validate import ParameterError
-from shaketable_lab import theory
-from shaketable_lab.model.control_design import peak_magnitude
-from shaketable_lab.friction import Coulomb
-from shaketable_lab.hosidf import analyze_harmonics, analyze_simulation
-from shaketable_lab.hosidf.closed_loop import closed_loop_noise_floor
-from shaketable_lab.hosidf.noise_calibration import noise_only_analysis
-from shaketable_lab.simulation import simulate_batch
-from shaketable_lab.tuning.explanations import cost_shape_rows
-from shaketable_lab.tuning.search import batch_costs, tune_feedforward
-from shaketable_lab.tuning.weaknesses import optimum_by_method, significance_across_seeds
+from shaketable_lab.model.control_design import (
+    PAPER_GAINS,
+    ResonancePeak,
+    closed_loop_peak,
+    closed_loop_transfer_function,
+    derivative_cutoff_for_noise_current,
+    derivative_filter_coefficient,
+    design_pd,
+    noise_current_rms,
+    peak_magnitude,
+    second_order_target,
+    step_overshoot_percent,
+    step_response,
+)
+from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
+from shaketable_lab.model.sampled_loop import (
+    JuryConditions,
+    derivative_filter_table,
+    is_sampled_loop_stable,
+    jury_conditions,
+    minimum_stable_sample_rate,
+    sampled_characteristic_polynomial,
+    sampled_closed_loop_transfer_function,
+    sampled_loop_poles,
+    sampled_pair_damping,
+    unfiltered_stability_limit_hz,
+)
 
 
 def test_paper_gains_to_a_tenth():

@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 
 from shaketable_lab import PAPER_GAINS, Coulomb, NoFriction, simulate
-from shaketable_lab.model.control_design import minimum_stable_sample_rate
 from shaketable_lab.hosidf import analyze_harmonics
+from shaketable_lab.model.sampled_loop import minimum_stable_sample_rate
 from shaketable_lab.tuning import hosidf_cost, tune_feedforward, zero_cost_band
 
 FS, F0, PERIODS = 1000.0, 1.0, 9

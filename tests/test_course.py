@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from shaketable_lab import course
-from shaketable_lab.course import _answer as answer, check, exercises
+from shaketable_lab.course import _answer as answer
+from shaketable_lab.course import check, exercises
 
 BOOK = pathlib.Path(__file__).resolve().parents[1] / "book"
 ALL = exercises()

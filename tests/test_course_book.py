@@ -12,8 +12,8 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from browser_support import require
+
 from shaketable_lab.course import CHAPTERS, TIERS, exercises
 
 ROOT = Path(__file__).resolve().parent.parent

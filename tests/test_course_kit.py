@@ -9,7 +9,6 @@ in right (that exercise only).
 import csv
 import io
 import json
-import shutil
 
 import pytest
 

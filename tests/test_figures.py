@@ -4,13 +4,15 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from shaketable_lab import Coulomb, Stribeck, simulate
+from shaketable_lab import Coulomb, Stribeck, figures, simulate
 from shaketable_lab.figures import diagrams
-from shaketable_lab import figures
-from shaketable_lab.model.control_design import (closed_loop_transfer_function, second_order_target,
-                                                 step_response)
-from shaketable_lab.hosidf import analyze_simulation, noise_only_analysis, static_hosidf
 from shaketable_lab.figures.style import RC, figure_png
+from shaketable_lab.hosidf import analyze_simulation, noise_only_analysis, static_hosidf
+from shaketable_lab.model.control_design import (
+    closed_loop_transfer_function,
+    second_order_target,
+    step_response,
+)
 from shaketable_lab.tuning import tune_feedforward
 
 UNITS = (", m", ", s", ", A", ", mm", ", Hz", ", dB", "degrees", "dimensionless", "(output", "cost",
@@ -62,8 +64,9 @@ def test_diagrams_render_on_white(fn):
     fig = fn()
     png = figure_png(fig)
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
-    from PIL import Image
     import io
+
+    from PIL import Image
 
     img = Image.open(io.BytesIO(png)).convert("RGBA")
     assert img.getpixel((2, 2)) == (255, 255, 255, 255)  # opaque white corner
@@ -270,8 +273,8 @@ def test_fig6_and_tracking_alt_state_the_peak_error_of_the_last_period(runs, all
 def test_other_alts_state_their_numbers(runs, all_figures):
     from scipy import stats
 
-    from shaketable_lab.model.control_design import closed_loop_transfer_function, step_response
     from shaketable_lab.figures.style import alt_text
+    from shaketable_lab.model.control_design import closed_loop_transfer_function, step_response
 
     t, x = step_response(closed_loop_transfer_function())
     assert_states(alt_text(all_figures["step"]), 100 * (np.max(x) - 1.0), "%")
@@ -305,8 +308,8 @@ def test_explorer_alt_follows_each_update(runs):
 
 
 def test_diagram_alts_state_the_plant_they_draw():
-    from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
     from shaketable_lab.figures.style import alt_text
+    from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
 
     for fn in (diagrams.fig1_hosidf_fft, diagrams.fig2_tuning_flowchart, diagrams.fig3_shake_table,
                diagrams.fig4_block_diagram):

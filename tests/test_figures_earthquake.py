@@ -2,13 +2,13 @@
 
 import numpy as np
 import pytest
+from test_figures import assert_one_sentence, assert_states
 
 from shaketable_lab import Coulomb
-from shaketable_lab.figures import earthquake
-from shaketable_lab.earthquakes.ground_motion import el_centro_1940
 from shaketable_lab.earthquakes import DEFAULT_STROKE_M, compare_controllers, table_command
+from shaketable_lab.earthquakes.ground_motion import el_centro_1940
+from shaketable_lab.figures import earthquake
 from shaketable_lab.figures.style import alt_text
-from test_figures import assert_one_sentence, assert_states
 
 
 @pytest.fixture(scope="module")

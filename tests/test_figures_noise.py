@@ -1,10 +1,10 @@
 """Figures of chapters 6 and 7 (noise floor, false alarms, zero band): one-sentence alt texts with their numbers."""
 
 import numpy as np
+from test_figures import assert_one_sentence, assert_states
 
 from shaketable_lab.figures import noise
 from shaketable_lab.figures.style import alt_text
-from test_figures import assert_one_sentence, assert_states
 
 K = np.arange(2, 11)
 

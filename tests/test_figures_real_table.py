@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from shaketable_lab.friction import experiments as fe
 from shaketable_lab.course import ch13
 from shaketable_lab.figures import real_table
-from shaketable_lab.simulation.mystery import MysteryTable
 from shaketable_lab.figures.style import figure_png
+from shaketable_lab.friction import experiments as fe
+from shaketable_lab.simulation.mystery import MysteryTable
 
 UNITS = (", A", ", mm", ", Hz", ", nm", ", s", ", ms", ", µm", ", %", ", A/s", ", mm/s",
          "dimensionless", "harmonic number", "period number")

@@ -1,18 +1,10 @@
 """None"""
 
+
 import numpy as np
 import pytest
-import io
-import json
-import os
 
 from shaketable_lab.friction import Coulomb, Friction, NoFriction, Stribeck, Viscous
-from shaketable_lab import cli
-from shaketable_lab.cli import main
-from shaketable_lab.friction import Coulomb, LuGre, Stribeck, Viscous
-from shaketable_lab.io import write_csv, write_record
-from shaketable_lab.simulation.signals import SampledReference
-from shaketable_lab.simulation import lugre_substeps_per_sample, simulate
 
 
 def test_coulomb_is_sign_law():

@@ -22,8 +22,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from reference_solver import sampled_loop
+
 from shaketable_lab import PAPER_GAINS, Coulomb, Stribeck, Viscous, simulate
 
 FS, F0, PERIODS = 2000.0, 1.0, 2

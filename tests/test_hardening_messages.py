@@ -10,8 +10,9 @@ import pytest
 
 import shaketable_lab
 from shaketable_lab import SampledReference, _validate, cli, simulate, simulate_batch
-from shaketable_lab.model.control_design import design_pd, minimum_stable_derivative_cutoff
 from shaketable_lab.hosidf import analyze_harmonics, cut_periods
+from shaketable_lab.model.control_design import design_pd
+from shaketable_lab.model.sampled_loop import minimum_stable_derivative_cutoff
 from shaketable_lab.tuning import COST_METHODS, hosidf_cost, tune_feedforward
 
 T = np.arange(4000) / 1000.0
@@ -186,8 +187,8 @@ def test_cutoff_and_breakaway_messages_name_the_options(tmp_path, argv, options)
 
 
 def test_cutoff_and_breakaway_errors_name_the_parameters_in_the_library():
-    from shaketable_lab.model.control_design import derivative_filter_coefficient
     from shaketable_lab.friction import LuGre
+    from shaketable_lab.model.control_design import derivative_filter_coefficient
 
     with pytest.raises(_validate.ParameterError, match="derivative_cutoff_hz") as info:
         derivative_filter_coefficient(1000.0, 500.0)

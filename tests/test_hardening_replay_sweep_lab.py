@@ -12,9 +12,9 @@ import pytest
 
 from shaketable_lab import _validate
 from shaketable_lab.cli import _Interrupted, main
+from shaketable_lab.earthquakes import MAX_COMMAND_M, MIN_COMMAND_M, CommandLimits, table_command
 from shaketable_lab.earthquakes.ground_motion import MAX_PGA_G, el_centro_1940, kanai_tajimi
 from shaketable_lab.measurements import ff_from_name, read_manifest, tune_from_records
-from shaketable_lab.earthquakes import MAX_COMMAND_M, MIN_COMMAND_M, CommandLimits, table_command
 from shaketable_lab.widgets.model import LabModel, LabSettings
 
 

@@ -117,8 +117,8 @@ def test_a_lugre_run_beyond_the_work_budget_is_refused_before_it_starts(tmp_path
 
 def test_the_work_estimate_counts_samples_substeps_and_rows():
     from shaketable_lab.friction import LuGre, Stribeck
-    from shaketable_lab.simulation.run import _check_work
     from shaketable_lab.simulation import lugre_substeps_per_sample, run_work_substeps
+    from shaketable_lab.simulation.run import _check_work
 
     stiff = LuGre(bristle_stiffness_a_per_m=1e12)
     n_sub = lugre_substeps_per_sample(stiff, 0.5291667, 1000.0)

@@ -1,19 +1,13 @@
 """None"""
 
+import io
+
 import numpy as np
 import pytest
-import io
-import json
-import os
 
 from shaketable_lab import simulate
-from shaketable_lab.io import read_record, write_record, write_simulation_csv
-from shaketable_lab import cli
-from shaketable_lab.cli import main
-from shaketable_lab.friction import Coulomb, LuGre, Stribeck, Viscous
-from shaketable_lab.io import write_csv, write_record
-from shaketable_lab.simulation.signals import SampledReference
-from shaketable_lab.simulation import lugre_substeps_per_sample, simulate
+from shaketable_lab.io import read_record, write_csv, write_record, write_simulation_csv
+from shaketable_lab.simulation import simulate
 
 
 def test_round_trip(tmp_path):

@@ -37,12 +37,13 @@
   a ``friction`` of the wrong type is named; and ``plant``, ``encoder_resolution_m``,
   ``limits`` and ``lugre_substeps`` reach the run (the batch row equals :func:`simulate`'s run
   with the same keyword, bit for bit, and differs from the run without it).
-* :func:`shaketable_lab.simulation.delayed_loop_poles` — the poles are those of the gains passed
-  (with no delay, the poles of :func:`~shaketable_lab.model.control_design.sampled_loop_poles`), and
+* :func:`shaketable_lab.model.sampled_loop.delayed_loop_poles` — the poles are those of the gains passed
+  (with no delay, the poles of :func:`~shaketable_lab.model.sampled_loop.sampled_loop_poles`), and
   anything but a :class:`~shaketable_lab.model.control_design.PDGains` is refused.
 """
 
 import builtins
+import dataclasses
 import os
 import re
 import socket
@@ -53,19 +54,20 @@ import pytest
 from fs_support import assert_one_hidden_probe_removed, umask, unlinks_seen
 
 import shaketable_lab.io as sio
-
-from shaketable_lab.model.control_design import PAPER_GAINS, design_pd, sampled_loop_poles
-import dataclasses
-
-from shaketable_lab.friction import LuGre, Stribeck, Viscous
 from shaketable_lab._validate import ParameterError, ParameterTypeError
-from shaketable_lab.io import (check_input_file, check_output_path, describe_path, read_record,
-                               write_record)
+from shaketable_lab.friction import LuGre, Stribeck, Viscous
+from shaketable_lab.io import (
+    check_input_file,
+    check_output_path,
+    describe_path,
+    read_record,
+    write_record,
+)
+from shaketable_lab.model.control_design import PAPER_GAINS, design_pd
 from shaketable_lab.model.plant import PAPER_PLANT
-from shaketable_lab.simulation import (MAX_CURRENT_A, delayed_loop_poles, simulate, simulate_batch,
-                                       tracking_metrics)
+from shaketable_lab.model.sampled_loop import delayed_loop_poles, sampled_loop_poles
 from shaketable_lab.model.tables import TableLimits
-
+from shaketable_lab.simulation import MAX_CURRENT_A, simulate, simulate_batch, tracking_metrics
 
 # ---------------------------------------------------------------------------------------------
 # io.check_input_file
@@ -331,7 +333,7 @@ def test_run_length_messages():
 
 
 def test_unstable_delay_message_uses_the_filtered_loop():
-    from shaketable_lab.simulation import largest_stable_delay
+    from shaketable_lab.model.sampled_loop import largest_stable_delay
 
     largest = largest_stable_delay(PAPER_GAINS, 1000.0, 100.0)
     rho = float(np.max(np.abs(delayed_loop_poles(PAPER_GAINS, 1000.0, 100.0, largest + 1))))

@@ -13,8 +13,8 @@ other threads share — and, for root, an existing file's owner kept.
 Simulator (:mod:`shaketable_lab.simulation`): the message for a derivative filter that makes the
 loop unstable gives the cutoff it must exceed *at the run's sample rate* (checked against
 eigenvalues of the loop's transition matrix at that rate) or says that no cutoff helps;
-:func:`~shaketable_lab.simulation.delayed_loop_poles` names ``fs_hz``; and
-:func:`~shaketable_lab.simulation.largest_stable_delay`'s search returns the largest stable delay
+:func:`~shaketable_lab.model.sampled_loop.delayed_loop_poles` names ``fs_hz``; and
+:func:`~shaketable_lab.model.sampled_loop.largest_stable_delay`'s search returns the largest stable delay
 of a known monotone stability test up to its 65536-sample limit.
 """
 
@@ -38,7 +38,7 @@ from shaketable_lab import PAPER_GAINS, NoFriction, simulate
 from shaketable_lab._validate import ParameterError
 from shaketable_lab.io import read_record, write_csv, write_record
 
-ssim = importlib.import_module("shaketable_lab.simulation.run")  # where simulate checks its loop
+ssim = importlib.import_module("shaketable_lab.model.sampled_loop")  # where the delay search runs
 
 # ---------------------------------------------------------------------------------------------
 # reading

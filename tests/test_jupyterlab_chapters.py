@@ -10,16 +10,14 @@ its notebook windowing is off so that every cell is attached to the page and rea
 """
 
 import json
+import json as _json
 import re
 import shutil
+import urllib.request
 from pathlib import Path
 
 import pytest
-
 from browser_support import launched_browser
-import json as _json
-import urllib.request
-
 from jupyterlab_support import run_all_cells, running_jupyterlab, wait_until_idle
 
 ROOT = Path(__file__).resolve().parent.parent

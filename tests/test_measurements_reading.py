@@ -14,8 +14,7 @@ import os
 import numpy as np
 import pytest
 
-from shaketable_lab.measurements import read_measurement
-from shaketable_lab.measurements import reading
+from shaketable_lab.measurements import read_measurement, reading
 
 
 def _write(path, text, encoding="utf-8"):

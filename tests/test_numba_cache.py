@@ -36,8 +36,8 @@ def _run(package_root: Path, b: float):
 
 
 def test_every_cached_kernel_function_is_stamped_by_the_friction_laws_too():
-    from shaketable_lab.simulation import _kernel
     from shaketable_lab.friction import laws as friction
+    from shaketable_lab.simulation import _kernel
 
     stamped = [v for v in vars(_kernel).values() if hasattr(v, "_cache") and hasattr(v, "py_func")]
     assert len(stamped) >= 10

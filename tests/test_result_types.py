@@ -13,8 +13,6 @@ import typing
 import numpy as np
 import pytest
 
-import shaketable_lab
-
 PACKAGES = ("tuning", "hosidf", "reproduction", "earthquakes", "simulation")
 MODULES = ( "measurements.analysis", "measurements.record",
            "measurements.sweep")

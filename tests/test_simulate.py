@@ -1,22 +1,25 @@
 """The simulator: exactness against an independent solver, sticking, determinism, batch, validation."""
 
+
 import numpy as np
 import pytest
 from reference_solver import continuous_loop, sampled_loop
-import io
-import json
-import os
 
-from shaketable_lab import (PAPER_GAINS, Coulomb, NoFriction, SampledReference, Stribeck, Viscous,
-                            simulate, simulate_batch)
-from shaketable_lab.model.control_design import (closed_loop_transfer_function,
-                                                 minimum_stable_sample_rate)
-from shaketable_lab import cli
-from shaketable_lab.cli import main
+from shaketable_lab import (
+    PAPER_GAINS,
+    Coulomb,
+    NoFriction,
+    SampledReference,
+    Stribeck,
+    Viscous,
+    simulate,
+    simulate_batch,
+)
 from shaketable_lab.friction import Coulomb, LuGre, Stribeck, Viscous
-from shaketable_lab.io import write_csv, write_record
-from shaketable_lab.simulation.signals import SampledReference
+from shaketable_lab.model.control_design import closed_loop_transfer_function
+from shaketable_lab.model.sampled_loop import minimum_stable_sample_rate
 from shaketable_lab.simulation import lugre_substeps_per_sample, simulate
+from shaketable_lab.simulation.signals import SampledReference
 
 
 def _harmonics(x, per_period, K=9):
@@ -411,11 +414,14 @@ def test_delayed_linear_loop_matches_its_discrete_transfer_function(N):
 
 
 def test_delay_stability_limit_is_computed_checked_and_real():
+    from shaketable_lab.model.sampled_loop import _characteristic as _delayed_characteristic
+    from shaketable_lab.model.sampled_loop import (
+        delayed_loop_poles,
+        largest_stable_delay,
+        sampled_characteristic_polynomial,
+        sampled_loop_poles,
+    )
     from shaketable_lab.simulation import _kernel
-    from shaketable_lab.model.control_design import (sampled_characteristic_polynomial,
-                                                     sampled_loop_poles)
-    from shaketable_lab.simulation.run import _delayed_characteristic
-    from shaketable_lab.simulation import delayed_loop_poles, largest_stable_delay
 
     g = PAPER_GAINS
     np.testing.assert_allclose(_delayed_characteristic(g.K_f, g.K_P, g.K_D, 1e4, 0.0, 0),

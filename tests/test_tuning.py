@@ -1,21 +1,20 @@
 """Eq. 7 and the FF search: fidelity, the zero band, robust alternatives, weaknesses."""
 
+
 import numpy as np
 import pytest
-import inspect
-import control
 
-from shaketable_lab import Coulomb, simulate
-from shaketable_lab.hosidf import analyze_simulation
-from shaketable_lab.tuning import (cost_across_seeds, cost_weakness_examples, optimum_by_method,
-                                   tune_feedforward, zero_cost_band)
-from shaketable_lab import theory
-from shaketable_lab.model.control_design import peak_magnitude
+from shaketable_lab import Coulomb, simulate, theory
 from shaketable_lab.friction import Coulomb
-from shaketable_lab.hosidf import analyze_harmonics, analyze_simulation
-from shaketable_lab.hosidf.closed_loop import closed_loop_noise_floor
-from shaketable_lab.hosidf.noise_calibration import noise_only_analysis
+from shaketable_lab.hosidf import analyze_simulation
 from shaketable_lab.simulation import simulate_batch
+from shaketable_lab.tuning import (
+    cost_across_seeds,
+    cost_weakness_examples,
+    optimum_by_method,
+    tune_feedforward,
+    zero_cost_band,
+)
 from shaketable_lab.tuning.explanations import cost_shape_rows
 from shaketable_lab.tuning.search import batch_costs, tune_feedforward
 from shaketable_lab.tuning.weaknesses import optimum_by_method, significance_across_seeds

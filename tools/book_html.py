@@ -36,12 +36,12 @@ Run by hand on a built book::
 
 from __future__ import annotations
 
-import hashlib
 import base64
+import hashlib
 import html
+import os
 import re
 import struct
-import os
 import sys
 from pathlib import Path
 

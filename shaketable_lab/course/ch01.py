@@ -10,11 +10,11 @@ import math
 import numpy as np
 
 from shaketable_lab import theory
+from shaketable_lab.course import exercise
 from shaketable_lab.model.plant import PAPER_PLANT
 from shaketable_lab.reproduction import PAPER_NOISE_M
 from shaketable_lab.simulation import simulate
 from shaketable_lab.tuning import tune_feedforward
-from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 
@@ -130,8 +130,8 @@ def rms_current_gap(run, *, inertial_a: float, coulomb_a: float = 2.0, fs_hz: fl
         ``simulated``, ``formula``, ``with_T1``, ``linear`` (A), ``T1`` (|T(jω0)|) and
         ``peak`` (the sampled loop's peak, a ``closed_loop_peak``-like result).
     """
-    from shaketable_lab.model.control_design import (PAPER_GAINS, peak_magnitude,
-                                                     sampled_closed_loop_transfer_function)
+    from shaketable_lab.model.control_design import PAPER_GAINS, peak_magnitude
+    from shaketable_lab.model.sampled_loop import sampled_closed_loop_transfer_function
 
     loop_z = sampled_closed_loop_transfer_function(PAPER_GAINS, fs_hz)
 

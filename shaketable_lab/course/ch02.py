@@ -6,11 +6,11 @@ import math
 
 import numpy as np
 
-from shaketable_lab.model.control_design import design_pd, PAPER_GAINS
+from shaketable_lab.course import exercise
 from shaketable_lab.friction import Coulomb, NoFriction
+from shaketable_lab.model.control_design import PAPER_GAINS, design_pd
 from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters, identify_open_loop_gain
 from shaketable_lab.simulation import simulate
-from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 

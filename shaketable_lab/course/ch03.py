@@ -4,14 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from shaketable_lab.model.control_design import (PAPER_GAINS, closed_loop_peak,
-                                                 closed_loop_transfer_function,
-                                                 derivative_cutoff_for_noise_current, design_pd,
-                                                 minimum_stable_sample_rate, second_order_target,
-                                                 step_overshoot_percent)
-from shaketable_lab.friction import NoFriction
-from shaketable_lab.simulation import simulate
 from shaketable_lab.course import exercise
+from shaketable_lab.friction import NoFriction
+from shaketable_lab.model.control_design import (
+    PAPER_GAINS,
+    closed_loop_peak,
+    derivative_cutoff_for_noise_current,
+    design_pd,
+    step_overshoot_percent,
+)
+from shaketable_lab.model.sampled_loop import minimum_stable_sample_rate
+from shaketable_lab.simulation import simulate
 
 __all__: list[str] = []
 
@@ -110,8 +113,7 @@ def _ultimate_gain_exists():
           choices=("p1", "pm1", "a0", "det"), tier="understand",
           hint="Evaluate all four margins at the limit rate: which one is zero there?")
 def _binding_condition():
-    from shaketable_lab.model.control_design import (jury_conditions,
-                                                     sampled_characteristic_polynomial)
+    from shaketable_lab.model.sampled_loop import jury_conditions, sampled_characteristic_polynomial
 
     fs = minimum_stable_sample_rate(PAPER_GAINS)
     j = jury_conditions(sampled_characteristic_polynomial(PAPER_GAINS, fs))

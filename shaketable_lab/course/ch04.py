@@ -13,10 +13,10 @@ import numpy as np
 from scipy.optimize import brentq
 
 from shaketable_lab import theory
-from shaketable_lab.model.control_design import PAPER_GAINS, design_pd
-from shaketable_lab.friction import Coulomb
-from shaketable_lab.simulation import simulate
 from shaketable_lab.course import exercise
+from shaketable_lab.friction import Coulomb
+from shaketable_lab.model.control_design import PAPER_GAINS, design_pd
+from shaketable_lab.simulation import simulate
 
 __all__: list[str] = []
 

@@ -3,9 +3,9 @@
 import numpy as np
 
 from shaketable_lab import theory
+from shaketable_lab.course import exercise
 from shaketable_lab.hosidf import analyze_simulation
 from shaketable_lab.simulation import simulate
-from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 

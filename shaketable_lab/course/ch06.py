@@ -3,9 +3,9 @@
 import numpy as np
 
 from shaketable_lab import hosidf
+from shaketable_lab.course import exercise
 from shaketable_lab.model.control_design import PAPER_GAINS
 from shaketable_lab.simulation import simulate
-from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 

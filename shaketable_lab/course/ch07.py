@@ -3,10 +3,10 @@
 import numpy as np
 
 from shaketable_lab import theory, tuning
+from shaketable_lab.course import exercise
 from shaketable_lab.friction import Coulomb, Viscous
 from shaketable_lab.hosidf import analyze_simulation
 from shaketable_lab.simulation import simulate
-from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 

@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
-import numpy as np
 from scipy.optimize import brentq
 
+from shaketable_lab.course import exercise
 from shaketable_lab.model.plant import PlantParameters
 from shaketable_lab.reproduction import compare_compensation, predicted_tracking_error
-from shaketable_lab.theory import (predicted_harmonics, process_sensitivity,
-                                   sign_fourier_coefficients)
+from shaketable_lab.theory import (
+    predicted_harmonics,
+    process_sensitivity,
+    sign_fourier_coefficients,
+)
 from shaketable_lab.tuning import tune_feedforward
-from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 

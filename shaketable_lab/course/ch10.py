@@ -10,11 +10,11 @@ from __future__ import annotations
 import numpy as np
 
 from shaketable_lab import studies, theory
+from shaketable_lab.course import exercise
 from shaketable_lab.friction import Coulomb, NoFriction, Stribeck, Viscous
 from shaketable_lab.hosidf import analyze_simulation
 from shaketable_lab.simulation import simulate, simulate_batch
 from shaketable_lab.tuning import hosidf_cost
-from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 

@@ -7,9 +7,9 @@ one who writes the loop with ``simulate`` reach the same number.
 
 from scipy.optimize import brentq
 
+from shaketable_lab.course import exercise
 from shaketable_lab.simulation import simulate
 from shaketable_lab.widgets.model import LabModel, LabSettings
-from shaketable_lab.course import exercise
 
 __all__: list[str] = []
 

@@ -5,12 +5,12 @@ from functools import lru_cache
 import numpy as np
 
 from shaketable_lab import Viscous
-from shaketable_lab.model.control_design import PAPER_GAINS
-from shaketable_lab.earthquakes.ground_motion import G, el_centro_1940
-from shaketable_lab.model.plant import PAPER_PLANT
-from shaketable_lab.earthquakes import compare_controllers, spectrum_ratio_study, table_command
-from shaketable_lab.earthquakes.response_spectra import response_spectrum
 from shaketable_lab.course import exercise
+from shaketable_lab.earthquakes import compare_controllers, spectrum_ratio_study, table_command
+from shaketable_lab.earthquakes.ground_motion import G, el_centro_1940
+from shaketable_lab.earthquakes.response_spectra import response_spectrum
+from shaketable_lab.model.control_design import PAPER_GAINS
+from shaketable_lab.model.plant import PAPER_PLANT
 
 __all__: list[str] = []
 

@@ -21,17 +21,21 @@ from functools import lru_cache
 import numpy as np
 
 from shaketable_lab import theory
-from shaketable_lab.model.control_design import (PAPER_GAINS, PDGains,
-                                                 derivative_filter_coefficient, noise_current_rms,
-                                                 sampled_pair_damping)
+from shaketable_lab.course import exercise
 from shaketable_lab.friction import LuGre, NoFriction
 from shaketable_lab.friction.experiments import presliding
 from shaketable_lab.hosidf import analyze_harmonics, analyze_simulation, closed_loop_noise_floor
+from shaketable_lab.model.control_design import (
+    PAPER_GAINS,
+    PDGains,
+    derivative_filter_coefficient,
+    noise_current_rms,
+)
+from shaketable_lab.model.sampled_loop import largest_stable_delay, sampled_pair_damping
+from shaketable_lab.model.tables import SHAKE_TABLE_II, STANDARD_GRAVITY_M_S2
+from shaketable_lab.simulation import simulate, simulate_batch
 from shaketable_lab.simulation.mystery import MysteryTable
-from shaketable_lab.simulation import largest_stable_delay, simulate, simulate_batch
-from shaketable_lab.model.tables import STANDARD_GRAVITY_M_S2, SHAKE_TABLE_II
 from shaketable_lab.tuning import hosidf_cost, tune_feedforward
-from shaketable_lab.course import exercise
 
 __all__ = ["PRESET", "AMPLITUDE_M", "EDGE", "MYSTERY_SEED", "FILTER_TARGET_A", "preset_rows",
            "envelope", "start_kick", "peak_current_rows", "quantisation_floor",

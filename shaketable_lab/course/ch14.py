@@ -16,12 +16,12 @@ from pathlib import Path
 
 import numpy as np
 
+from shaketable_lab.course import exercise
+from shaketable_lab.course.ch13 import hidden_optimum
 from shaketable_lab.hosidf import analyze_harmonics
 from shaketable_lab.io import write_record
 from shaketable_lab.measurements import analyze_measurement, read_measurement, tune_from_records
 from shaketable_lab.simulation.mystery import MysteryTable
-from shaketable_lab.course import exercise
-from shaketable_lab.course.ch13 import hidden_optimum
 
 __all__ = ["SEED", "FS_HZ", "DRIFT_M_S", "SATURATION_RUN", "folder", "table", "baseline_file",
            "noise_floor_rows", "drift_file", "saturation_file", "sweep_files", "sweep", "FIRST_ROUND", "second_round", "third_round", "v_vertex",

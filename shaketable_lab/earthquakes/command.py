@@ -16,8 +16,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shaketable_lab import _validate
-from shaketable_lab.friction import Coulomb, Friction
 from shaketable_lab.earthquakes.ground_motion import G, GroundMotion
+from shaketable_lab.friction import Coulomb, Friction
 from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
 from shaketable_lab.simulation.signals import SampledReference
 

@@ -13,8 +13,8 @@ import os
 
 import numpy as np
 
-from shaketable_lab.figures.style import COLORS, alt_text, figure_style, new_figure, set_alt_text
 from shaketable_lab.figures._text import and_list, clauses, num, plural, q, span
+from shaketable_lab.figures.style import COLORS, alt_text, figure_style, new_figure, set_alt_text
 
 __all__ = [
     "HarmonicPlot", "TimeResponsePlot", "fig5_harmonics", "fig6_time_response",

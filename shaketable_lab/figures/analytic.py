@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
 from shaketable_lab.figures._text import clauses, num, q, span
+from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
 
 __all__ = ["stick_time_figure", "stick_ramp_figure", "fourier_partial_sums_figure",
            "harmonic_prediction_figure", "formula_error_figure", "friction_waveform_figure"]

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from shaketable_lab.result_table import format_number
-from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
 from shaketable_lab.figures._text import clauses, num, q
+from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
+from shaketable_lab.result_table import format_number
 
 __all__ = ["friction_error_figure", "pole_zero_figure", "magnitude_peak_figure",
            "z_plane_figure", "spectral_radius_figure", "noise_current_figure",

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from matplotlib.patches import Circle, FancyArrowPatch, FancyBboxPatch, Polygon, Rectangle
 
-from shaketable_lab.result_table import format_number
 from shaketable_lab.figures.style import COLORS, figure_style, new_figure, set_alt_text
+from shaketable_lab.result_table import format_number
 
 __all__ = ["fig1_hosidf_fft", "fig2_tuning_flowchart", "fig3_shake_table", "fig4_block_diagram"]
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
 from shaketable_lab.figures._text import clauses, num, q
+from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
 
 __all__ = ["record_and_command_figure", "baseline_figure", "spectra_figure",
            "reversal_figure", "ilc_history_figure", "ratio_map_figure"]

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
 from shaketable_lab.figures._text import clauses, num, plural, q, span
+from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
 
 __all__ = ["noise_floor_figure", "flag_rate_figure", "period_states_figure",
            "residual_window_figure", "zero_band_figure"]

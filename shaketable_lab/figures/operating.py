@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
 from shaketable_lab.figures._text import num, q
+from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
 
 __all__ = ["stick_map_figure", "cost_map_figure", "error_map_figure", "friction_level_figure"]
 

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from shaketable_lab.figures._text import clauses, num, q, span
 from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
-from shaketable_lab.figures._text import clauses, num, plural, q, span
 
 __all__ = ["envelope_figure", "start_kick_figure", "quantisation_floor_figure",
            "derivative_jitter_figure", "clipping_figure", "lugre_signatures_figure",

@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
 from shaketable_lab.figures._text import clauses, num, q
+from shaketable_lab.figures.style import COLORS, new_figure, set_alt_text
 
 __all__ = ["ff_opt_noise_figure", "sign_agreement_figure"]
 

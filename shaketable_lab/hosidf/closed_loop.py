@@ -19,9 +19,14 @@ import numpy as np
 from scipy import special  # the F distribution without scipy.stats' 1 s import
 
 from shaketable_lab import _validate
-from shaketable_lab.hosidf.analysis import (DEFAULT_FLOOR_RATIO, HarmonicAnalysis, _frozen,
-                                            analyze_simulation, f_critical)
-from shaketable_lab.hosidf.noise_calibration import flagged_fraction, noise_only_analysis, with_eta
+from shaketable_lab.hosidf.analysis import (
+    DEFAULT_FLOOR_RATIO,
+    HarmonicAnalysis,
+    _frozen,
+    analyze_simulation,
+    f_critical,
+)
+from shaketable_lab.hosidf.noise_calibration import flagged_fraction, noise_only_analysis, with_eta  # noqa: F401 (the doctests use noise_only_analysis)
 
 __all__ = ["closed_loop_noise_analysis", "closed_loop_calibration", "NoiseFloorPrediction",
            "closed_loop_noise_floor", "noise_floor_rows", "calibration_rows"]
@@ -233,7 +238,7 @@ def closed_loop_noise_floor(harmonics: int = 10, *, noise_m: float = 1e-4, n_per
     The sampled loop of :mod:`shaketable_lab.simulation` without friction has
     the sensitivity :math:`S(z) = D_c(z)(z-1)^2 / \\chi(z)`, with :math:`\\chi` its
     characteristic polynomial
-    (:func:`~shaketable_lab.model.control_design.sampled_characteristic_polynomial`)
+    (:func:`~shaketable_lab.model.sampled_loop.sampled_characteristic_polynomial`)
     and :math:`D_c(z) = z - \\alpha` the derivative filter's denominator.  The
     prediction is exact for that loop up to the start-up transient (see
     :class:`NoiseFloorPrediction`).
@@ -273,8 +278,8 @@ def closed_loop_noise_floor(harmonics: int = 10, *, noise_m: float = 1e-4, n_per
     """
     from scipy import signal
 
-    from shaketable_lab.model.control_design import (PAPER_GAINS, derivative_filter_coefficient,
-                                                     sampled_characteristic_polynomial)
+    from shaketable_lab.model.control_design import PAPER_GAINS, derivative_filter_coefficient
+    from shaketable_lab.model.sampled_loop import sampled_characteristic_polynomial
 
     noise_m = _validate.positive("noise_m", noise_m)
     n_periods = _validate.whole_number("n_periods", n_periods, minimum=2)

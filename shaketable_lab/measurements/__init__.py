@@ -46,12 +46,17 @@ drift, f0 mismatch, input not a sinusoid, saturation) and ``sweep`` (:func:`tune
 :func:`ff_from_name`, :func:`read_manifest`); every public name is re-exported here.
 """
 
-from shaketable_lab.measurements.record import Measurement
-from shaketable_lab.measurements.reading import TIME_UNITS, read_measurement
 from shaketable_lab.hosidf.least_squares import estimate_frequency, harmonic_least_squares
 from shaketable_lab.measurements.analysis import MeasuredAnalysis, analyze_measurement
-from shaketable_lab.measurements.sweep import (SweepResult, SweepRun, ff_from_name, read_manifest,
-                                               tune_from_records)
+from shaketable_lab.measurements.reading import TIME_UNITS, read_measurement
+from shaketable_lab.measurements.record import Measurement
+from shaketable_lab.measurements.sweep import (
+                                               SweepResult,
+                                               SweepRun,
+                                               ff_from_name,
+                                               read_manifest,
+                                               tune_from_records,
+)
 
 __all__ = ["TIME_UNITS", "Measurement", "read_measurement", "estimate_frequency",
            "harmonic_least_squares", "MeasuredAnalysis", "analyze_measurement",

@@ -15,14 +15,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from shaketable_lab import _validate
-from shaketable_lab.model.control_design import PAPER_GAINS, PDGains
 from shaketable_lab.friction import Coulomb, Friction, Stribeck, Viscous
 from shaketable_lab.hosidf import analyze_simulation
+from shaketable_lab.model.control_design import PAPER_GAINS, PDGains
 from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
+from shaketable_lab.reproduction.paper import PAPER_NOISE_M
 from shaketable_lab.simulation import simulate
 from shaketable_lab.theory import process_sensitivity, sign_fourier_coefficients
 from shaketable_lab.tuning import tune_feedforward
-from shaketable_lab.reproduction.paper import PAPER_NOISE_M
 
 if TYPE_CHECKING:  # annotations only
     from shaketable_lab.hosidf import HarmonicAnalysis

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from shaketable_lab.model.control_design import design_pd
 from shaketable_lab.friction import Coulomb, Friction, Viscous
+from shaketable_lab.model.control_design import design_pd
 from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
 from shaketable_lab.tuning import tune_feedforward
 

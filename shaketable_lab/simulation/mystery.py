@@ -38,9 +38,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from shaketable_lab import _validate
-from shaketable_lab.model.control_design import PDGains, design_pd
 from shaketable_lab.friction import LuGre
 from shaketable_lab.io import Record
+from shaketable_lab.model.control_design import PDGains, design_pd
 from shaketable_lab.model.tables import SHAKE_TABLE_II
 
 __all__ = ["MysteryParameters", "MysteryTable", "MASS_FACTOR_RANGE", "COULOMB_RANGE_A",

@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 from shaketable_lab import _validate
 from shaketable_lab.friction import Coulomb, Friction, Stribeck, Viscous
-from shaketable_lab.tuning import tune_feedforward
 from shaketable_lab.studies.friction_levels import predicted_ff_optimum
 from shaketable_lab.studies.runs import default_periods
+from shaketable_lab.tuning import tune_feedforward
 
 __all__ = ["FFOptimum", "ff_optimum_survey"]
 

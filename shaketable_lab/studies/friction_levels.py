@@ -14,11 +14,11 @@ from __future__ import annotations
 import numpy as np
 
 from shaketable_lab import _validate
+from shaketable_lab.friction import Coulomb, Friction, Stribeck  # noqa: F401 (the examples' laws)
 from shaketable_lab.model.control_design import PAPER_GAINS, PDGains
-from shaketable_lab.friction import Coulomb, Friction, Stribeck  # Coulomb, Stribeck: the examples
-from shaketable_lab.simulation import simulate  # the examples' runs
-from shaketable_lab.theory import sign_fourier_coefficients
+from shaketable_lab.simulation import simulate  # noqa: F401 (the examples' runs)
 from shaketable_lab.studies.linear_error import _closed_loop, _process_sensitivity
+from shaketable_lab.theory import sign_fourier_coefficients
 
 __all__ = ["effective_friction_levels", "stribeck_level_formula", "predicted_friction_harmonics",
            "predicted_ff_optimum", "measured_friction_levels"]

@@ -136,7 +136,7 @@ def noise_error_rms_m(noise_m: float = DEFAULT_NOISE_M, *, gains: PDGains = PAPE
     The controller sees :math:`r - x - n`, so the noise reaches the position
     as the reference does, with the opposite sign: :math:`x_n = -T_z\\,n`, with
     :math:`T_z` the exact sampled loop
-    (:func:`~shaketable_lab.model.control_design.sampled_closed_loop_transfer_function`).
+    (:func:`~shaketable_lab.model.sampled_loop.sampled_closed_loop_transfer_function`).
     For white noise of variance :math:`\\sigma^2 = a^2/3` the RMS is
     :math:`\\sigma\\,\\|T_z\\|_2` with
     :math:`\\|T_z\\|_2^2 = \\tfrac{1}{\\pi}\\int_0^\\pi |T_z(e^{j\\theta})|^2 d\\theta`.
@@ -155,7 +155,7 @@ def noise_error_rms_m(noise_m: float = DEFAULT_NOISE_M, *, gains: PDGains = PAPE
     >>> round(1e6 * noise_error_rms_m(1e-5), 2)
     0.59
     """
-    from shaketable_lab.model.control_design import sampled_closed_loop_transfer_function
+    from shaketable_lab.model.sampled_loop import sampled_closed_loop_transfer_function
 
     a = _validate.nonnegative("noise_m", noise_m)
     Tz = sampled_closed_loop_transfer_function(gains, fs_hz)

@@ -16,11 +16,11 @@ from shaketable_lab import _validate
 from shaketable_lab.friction import Coulomb, Friction
 from shaketable_lab.hosidf import analyze_simulation
 from shaketable_lab.simulation import simulate_batch
-from shaketable_lab.theory import stick_threshold_a, stick_time_s
-from shaketable_lab.tuning import hosidf_cost
 from shaketable_lab.studies.linear_error import linear_error_rms_m
 from shaketable_lab.studies.mismatch import DEFAULT_NOISE_M
 from shaketable_lab.studies.runs import comparison_row, default_periods, stick_time_per_reversal_s
+from shaketable_lab.theory import stick_threshold_a, stick_time_s
+from shaketable_lab.tuning import hosidf_cost
 
 __all__ = ["OperatingMap", "operating_map"]
 

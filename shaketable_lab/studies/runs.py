@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from shaketable_lab import _validate
-from shaketable_lab.simulation import simulate  # the examples' runs
+from shaketable_lab.simulation import simulate  # noqa: F401 (the examples' runs)
 
 __all__ = ["comparison_row", "default_periods", "stick_time_per_reversal_s"]
 

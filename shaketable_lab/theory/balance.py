@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
+import numpy as np  # noqa: F401 (the examples use np)
 
 from shaketable_lab import _validate
 from shaketable_lab.model.control_design import PAPER_GAINS, PDGains

@@ -10,10 +10,11 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+
 import numpy as np
 
-from shaketable_lab.model.control_design import PDGains
 from shaketable_lab.hosidf import HarmonicAnalysis, analyze_simulation
+from shaketable_lab.model.control_design import PDGains
 from shaketable_lab.simulation import SimulationResult, simulate_batch
 from shaketable_lab.tuning._digits import _g4
 from shaketable_lab.tuning.costs import hosidf_cost

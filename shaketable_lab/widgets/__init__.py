@@ -33,8 +33,14 @@ import os
 
 import numpy as np
 
-from shaketable_lab.widgets.explorer import (CONTROLS, ETA_CHOICES, FILTER_CHOICES, LabExplorer,
-                                             show_ff_study, show_lab)
+from shaketable_lab.widgets.explorer import (
+    CONTROLS,
+    ETA_CHOICES,
+    FILTER_CHOICES,
+    LabExplorer,
+    show_ff_study,
+    show_lab,
+)
 from shaketable_lab.widgets.model import FS_HZ, LabModel, LabNote, LabSettings, LabView, allowed_f0
 
 __all__ = ["LabSettings", "LabModel", "LabView", "LabNote", "LabExplorer", "allowed_f0",

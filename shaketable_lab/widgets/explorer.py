@@ -379,9 +379,9 @@ class LabExplorer:
                  debounce_s: float = 0.01, static_grid: str = "lab-friction"):
         import ipywidgets as w
 
+        from shaketable_lab import _validate
         from shaketable_lab.widgets import STATIC_GRIDS
         from shaketable_lab.widgets.figure import LabFigure
-        from shaketable_lab import _validate
 
         if controls not in ("all", "ff"):
             raise ValueError(f"controls must be 'all' or 'ff', got {controls!r}")
