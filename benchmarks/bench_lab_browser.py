@@ -170,13 +170,8 @@ def summarise(results: dict) -> dict:
 
 def run(repeats: int = 5, ff_presses: int = 20, setup: str = "") -> dict:
     from browser_support import launched_browser
-    from jupyterlab_support import (
-        open_notebook,
-        run_all_cells,
-        running_jupyterlab,
-        wait_for_lab_image,
-        wait_until_idle,
-    )
+    from jupyterlab_support import (open_notebook, run_all_cells, running_jupyterlab,
+                                    wait_for_lab_image, wait_until_idle)
 
     with tempfile.TemporaryDirectory(prefix="stl-bench-") as tmp:
         shutil.copy(ROOT / "book" / "11_interactive_lab.ipynb", Path(tmp) / "lab.ipynb")

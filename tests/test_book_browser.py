@@ -7,20 +7,9 @@ from pathlib import Path
 from urllib.parse import urlparse
 
 import pytest
-from browser_support import (
-    HTML,
-    PHONE,
-    ROOT,
-    WCAG21_AA_TAGS,
-    axe_source,
-    built_pages,
-    goto_settled,
-    launched_browser,
-    offline_context,
-    require,
-    served,
-    wait_until_typeset,
-)
+from browser_support import (HTML, PHONE, ROOT, WCAG21_AA_TAGS, axe_source, built_pages,
+                             goto_settled, launched_browser, offline_context, require, served,
+                             wait_until_typeset)
 
 PAGES = sorted(p.relative_to(HTML).as_posix() for p in (HTML / "book").glob("*.html")) if HTML.exists() else []
 ALL_PAGES = built_pages()  # the chapters, API pages, bibliography, general and module index, search
@@ -167,7 +156,7 @@ def test_static_lab_slider_changes_the_picture(site):
 
 def test_every_frame_is_there_and_the_lab_page_stays_small():
     require((HTML / "_lab").exists(), "the book is not built (run `make book` first)")
-    from shaketable_lab.widgets import FRAME_BUDGET, STATIC_GRIDS, _frame_name, _grid_indices
+    from shaketable_lab.widgets.static import FRAME_BUDGET, STATIC_GRIDS, _frame_name, _grid_indices
 
     total = 0
     for name, spec in STATIC_GRIDS.items():

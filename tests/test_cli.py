@@ -152,19 +152,19 @@ def test_console_script_and_module_entry_points(tmp_path):
 
 
 def test_progress_bar_only_on_a_terminal_after_a_second():
-    from shaketable_lab.cli import _ProgressBar
+    from shaketable_lab.cli.output import ProgressBar
 
     class Tty(io.StringIO):
         def isatty(self):
             return True
 
-    quiet = _ProgressBar(io.StringIO())
+    quiet = ProgressBar(io.StringIO())
     quiet.start -= 5
     quiet(3, 10)
     quiet.close()
     assert quiet.stream.getvalue() == ""
     tty = Tty()
-    bar = _ProgressBar(tty)
+    bar = ProgressBar(tty)
     bar(1, 10)  # within the first second: nothing
     assert tty.getvalue() == ""
     bar.start -= 5
@@ -396,7 +396,7 @@ def test_analyze_prints_the_percentage_of_samples_at_the_current_limit(here):
 
 def test_print_json_indents_by_two_spaces():
     buf = io.StringIO()
-    cli._print_json({"a": 1, "b": [1.5, float("nan")]}, buf)
+    cli.output.print_json({"a": 1, "b": [1.5, float("nan")]}, buf)
     assert buf.getvalue() == '{\n  "a": 1,\n  "b": [\n    1.5,\n    null\n  ]\n}\n'
 
 

@@ -50,11 +50,14 @@ def test_defaults_in_the_help_are_argparse_s_own():
     """A default written out by hand in a help string drifts from the code: argparse fills it in."""
     import ast
 
-    from shaketable_lab import cli
+    from shaketable_lab.cli import parser
 
-    tree = ast.parse(Path(cli.__file__).read_text(encoding="utf-8"))
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Call) and getattr(node.func, "attr", "") == "add_argument":
+    tree = ast.parse(Path(parser.__file__).read_text(encoding="utf-8"))
+    calls = [node for node in ast.walk(tree)
+             if isinstance(node, ast.Call) and getattr(node.func, "attr", "") == "add_argument"]
+    assert len(calls) > 50  # every option is declared there
+    for node in calls:
+        if True:
             kw = {k.arg: k.value for k in node.keywords}
             if "help" in kw and isinstance(kw.get("default"), ast.Constant) and kw["default"].value is not None:
                 text = ast.unparse(kw["help"])

@@ -20,7 +20,8 @@ import json
 import numpy as np
 import pytest
 
-from shaketable_lab.cli import _real_table_lines, main
+from shaketable_lab.cli import main
+from shaketable_lab.cli.output import real_table_lines
 
 G = 9.80665  # m/s² per g
 
@@ -182,10 +183,10 @@ def test_real_table_lines_list_a_velocity_limit():
     # no shipped table states a velocity limit; a table that does has it listed between the two
     summary = {"table": "demo", "limits": {"stroke_m": 0.1, "velocity_m_s": 0.5,
                                            "acceleration_m_s2": 9.80665, "current_a": None}}
-    assert _real_table_lines(summary) == [
+    assert real_table_lines(summary) == [
         "table demo: reference checked against stroke ±0.1 m, velocity ≤ 0.5 m/s, "
         "acceleration ≤ 9.807 m/s²"]
-    assert _real_table_lines({"limits": {"velocity_m_s": 0.25}}) == [
+    assert real_table_lines({"limits": {"velocity_m_s": 0.25}}) == [
         "reference checked against velocity ≤ 0.25 m/s"]
 
 

@@ -30,7 +30,8 @@ import pytest
 from fs_support import assert_one_hidden_probe_removed, unlinks_seen
 
 from shaketable_lab import cli
-from shaketable_lab.cli import _real_table_lines, main
+from shaketable_lab.cli import main
+from shaketable_lab.cli.output import real_table_lines
 
 # one period of 2·cos(2π k/6) and of cos(2·2π k/6) (a second harmonic of amplitude 1)
 COSINE_6 = np.array([2.0, 1.0, -1.0, -2.0, -1.0, 1.0])
@@ -285,7 +286,7 @@ def test_the_out_write_probe_is_a_hidden_tmp_probe_file(tmp_path):
     made in the nearest existing folder and removed again, nothing created."""
     target = str(tmp_path / "new" / "sub")
     with unlinks_seen() as seen:
-        assert cli._checked_folder(target) == target
+        assert cli.output.checked_folder(target) == target
     assert_one_hidden_probe_removed(seen, tmp_path)
 
 
@@ -300,11 +301,11 @@ def test_experiment_f0_not_positive_names_the_option(f0, here):
 # --- the real-table lines -----------------------------------------------------------------------
 
 def test_real_table_lines_for_a_table_that_states_no_limits():
-    assert _real_table_lines({"table": "bare", "limits": {}}) == [
+    assert real_table_lines({"table": "bare", "limits": {}}) == [
         "table bare: reference checked against no limits"]
-    assert _real_table_lines({"table": "bare"}) == [
+    assert real_table_lines({"table": "bare"}) == [
         "table bare: reference checked against no limits"]
-    assert _real_table_lines({"table": None, "limits": {}}) == []  # the ideal table: no line
+    assert real_table_lines({"table": None, "limits": {}}) == []  # the ideal table: no line
 
 
 # --- simulate: model options reaching the loop --------------------------------------------------

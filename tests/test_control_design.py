@@ -9,33 +9,21 @@ import numpy as np
 import pytest
 
 from shaketable_lab._validate import ParameterError
-from shaketable_lab.model.control_design import (
-    PAPER_GAINS,
-    ResonancePeak,
-    closed_loop_peak,
-    closed_loop_transfer_function,
-    derivative_cutoff_for_noise_current,
-    derivative_filter_coefficient,
-    design_pd,
-    noise_current_rms,
-    peak_magnitude,
-    second_order_target,
-    step_overshoot_percent,
-    step_response,
-)
+from shaketable_lab.model.control_design import (PAPER_GAINS, ResonancePeak, closed_loop_peak,
+                                                 closed_loop_transfer_function,
+                                                 derivative_cutoff_for_noise_current,
+                                                 derivative_filter_coefficient, design_pd,
+                                                 noise_current_rms, peak_magnitude,
+                                                 second_order_target, step_overshoot_percent,
+                                                 step_response)
 from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
-from shaketable_lab.model.sampled_loop import (
-    JuryConditions,
-    derivative_filter_table,
-    is_sampled_loop_stable,
-    jury_conditions,
-    minimum_stable_sample_rate,
-    sampled_characteristic_polynomial,
-    sampled_closed_loop_transfer_function,
-    sampled_loop_poles,
-    sampled_pair_damping,
-    unfiltered_stability_limit_hz,
-)
+from shaketable_lab.model.sampled_loop import (JuryConditions, derivative_filter_table,
+                                               is_sampled_loop_stable, jury_conditions,
+                                               minimum_stable_sample_rate,
+                                               sampled_characteristic_polynomial,
+                                               sampled_closed_loop_transfer_function,
+                                               sampled_loop_poles, sampled_pair_damping,
+                                               unfiltered_stability_limit_hz)
 
 
 def test_paper_gains_to_a_tenth():

@@ -20,17 +20,10 @@ import pytest
 from scipy.optimize import brentq
 
 from shaketable_lab._validate import ParameterError
-from shaketable_lab.model.control_design import (
-    PAPER_GAINS,
-    derivative_cutoff_for_noise_current,
-    design_pd,
-    noise_current_rms,
-)
-from shaketable_lab.model.sampled_loop import (
-    JuryConditions,
-    jury_conditions,
-    sampled_characteristic_polynomial,
-)
+from shaketable_lab.model.control_design import (PAPER_GAINS, derivative_cutoff_for_noise_current,
+                                                 design_pd, noise_current_rms)
+from shaketable_lab.model.sampled_loop import (JuryConditions, jury_conditions,
+                                               sampled_characteristic_polynomial)
 
 LABELS = ["P(1) > 0", "−P(−1) > 0", "1 − |a0| > 0", "1 − a0² − |a0·a2 − a1| > 0"]
 

@@ -36,19 +36,13 @@ from scipy.optimize import minimize_scalar
 from scipy.signal import lfilter
 
 from shaketable_lab._validate import ParameterError
-from shaketable_lab.model.control_design import (
-    PAPER_GAINS,
-    design_pd,
-    noise_current_rms,
-    peak_magnitude,
-)
-from shaketable_lab.model.sampled_loop import (
-    derivative_filter_table,
-    minimum_stable_derivative_cutoff,
-    minimum_stable_sample_rate,
-    sampled_characteristic_polynomial,
-    sampled_pair_damping,
-)
+from shaketable_lab.model.control_design import (PAPER_GAINS, design_pd, noise_current_rms,
+                                                 peak_magnitude)
+from shaketable_lab.model.sampled_loop import (derivative_filter_table,
+                                               minimum_stable_derivative_cutoff,
+                                               minimum_stable_sample_rate,
+                                               sampled_characteristic_polynomial,
+                                               sampled_pair_damping)
 
 KEYS = ["cutoff, Hz", "alpha", "pair zeta", "pair f_n, Hz", "real pole, Hz",
         "step overshoot, %", "peak |X/R|, dB", "noise current RMS, A"]

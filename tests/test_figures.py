@@ -8,11 +8,8 @@ from shaketable_lab import Coulomb, Stribeck, figures, simulate
 from shaketable_lab.figures import diagrams
 from shaketable_lab.figures.style import RC, figure_png
 from shaketable_lab.hosidf import analyze_simulation, noise_only_analysis, static_hosidf
-from shaketable_lab.model.control_design import (
-    closed_loop_transfer_function,
-    second_order_target,
-    step_response,
-)
+from shaketable_lab.model.control_design import (closed_loop_transfer_function, second_order_target,
+                                                 step_response)
 from shaketable_lab.tuning import tune_feedforward
 
 UNITS = (", m", ", s", ", A", ", mm", ", Hz", ", dB", "degrees", "dimensionless", "(output", "cost",

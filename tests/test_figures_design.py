@@ -5,12 +5,8 @@ import pytest
 from matplotlib.figure import Figure
 
 from shaketable_lab.figures import design
-from shaketable_lab.model.control_design import (
-    PAPER_GAINS,
-    closed_loop_peak,
-    closed_loop_transfer_function,
-    second_order_target,
-)
+from shaketable_lab.model.control_design import (PAPER_GAINS, closed_loop_peak,
+                                                 closed_loop_transfer_function, second_order_target)
 from shaketable_lab.model.sampled_loop import sampled_loop_poles
 
 UNITS = (", s", ", mm", ", m", ", Hz", ", dB", ", A", "rad/s", "dimensionless")

@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from shaketable_lab.course import ch13
 from shaketable_lab.figures import real_table
 from shaketable_lab.figures.style import figure_png
 from shaketable_lab.friction import experiments as fe
 from shaketable_lab.simulation.mystery import MysteryTable
+from shaketable_lab.studies import real_table as studies
 
 UNITS = (", A", ", mm", ", Hz", ", nm", ", s", ", ms", ", µm", ", %", ", A/s", ", mm/s",
          "dimensionless", "harmonic number", "period number")
@@ -28,7 +28,7 @@ def figures():
              for f0 in (1.0, 4.0) for a in (1.0, 10.0)]
     record = MysteryTable(1).run(ff_gain=1.0, periods=2)
     return {
-        "envelope": real_table.envelope_figure(ch13.envelope(np.geomspace(0.1, 20.0, 50)),
+        "envelope": real_table.envelope_figure(studies.envelope(np.geomspace(0.1, 20.0, 50)),
                                                [("a point", 1.0, 0.05)]),
         "kick": real_table.start_kick_figure(t, 20 - 100 * t, np.minimum(20 - 100 * t, 15.0), 15.0),
         "quantisation": real_table.quantisation_floor_figure(
@@ -38,7 +38,7 @@ def figures():
         "lugre": real_table.lugre_signatures_figure(
             fe.presliding(n_points=201), fe.frictional_lag(frequencies_hz=(1.6,), points_per_period=64),
             fe.breakaway_force((0.1, 10.0)), fe.stick_slip(duration_s=1.0, n_points=501),
-            breakaway_estimate_a=ch13.breakaway_estimate((0.1, 10.0))),
+            breakaway_estimate_a=studies.breakaway_estimate((0.1, 10.0))),
         "residual": real_table.lugre_residual_figure(sweep),
         "spectra": real_table.residual_spectra_figure(k, {"case a": np.full(k.size, 1e-6),
                                                           "case b": np.linspace(1e-7, 1e-5, k.size)}),
@@ -69,7 +69,7 @@ def test_curves_are_labelled_and_distinct(figures):
 
 
 def test_envelope_draws_every_limit_and_the_safe_region():
-    env = ch13.envelope(np.geomspace(0.1, 20.0, 40))
+    env = studies.envelope(np.geomspace(0.1, 20.0, 40))
     fig = real_table.envelope_figure(env)
     ax = fig.axes[0]
     labels = " ".join(ln.get_label() for ln in ax.get_lines())
@@ -86,7 +86,7 @@ def test_alt_texts_are_sentences_that_state_the_numbers_drawn(figures):
 
     for name, fig in figures.items():
         assert_one_sentence(alt_text(fig))
-    env = ch13.envelope(np.geomspace(0.1, 20.0, 50))
+    env = studies.envelope(np.geomspace(0.1, 20.0, 50))
     assert_states(alt_text(figures["envelope"]), float(env["safe"][-1]), "m")
     assert "a point (50 mm at 1 Hz) is inside" in alt_text(figures["envelope"])
     assert_states(alt_text(figures["kick"]), 20.0, "A")

@@ -6,11 +6,8 @@ from matplotlib.figure import Figure
 
 from shaketable_lab import simulate
 from shaketable_lab.figures.reproduction import ff_opt_noise_figure, sign_agreement_figure
-from shaketable_lab.reproduction import (
-    FFOptVersusNoise,
-    estimated_ff_opt_measured,
-    measured_sign_agreement,
-)
+from shaketable_lab.reproduction import (FFOptVersusNoise, estimated_ff_opt_measured,
+                                         measured_sign_agreement)
 
 UNITS = (", µm", ", A", "dimensionless")
 

@@ -3,13 +3,8 @@
 import numpy as np
 import pytest
 
-from shaketable_lab.earthquakes.ground_motion import (
-    GroundMotion,
-    el_centro_1940,
-    kanai_tajimi,
-    read_at2,
-    read_plain,
-)
+from shaketable_lab.earthquakes.ground_motion import (GroundMotion, el_centro_1940, kanai_tajimi,
+                                                      read_at2, read_plain)
 
 
 def test_el_centro_is_the_tabulated_record():

@@ -11,12 +11,8 @@ import pytest
 
 from shaketable_lab import simulate, simulate_batch
 from shaketable_lab.friction import Coulomb
-from shaketable_lab.hosidf import (
-    HarmonicAnalysis,
-    analyze_harmonics,
-    analyze_simulation,
-    check_fundamental,
-)
+from shaketable_lab.hosidf import (HarmonicAnalysis, analyze_harmonics, analyze_simulation,
+                                   check_fundamental)
 from shaketable_lab.measurements import analyze_measurement, read_measurement
 from shaketable_lab.tuning import hosidf_cost, tune_feedforward
 

@@ -7,15 +7,8 @@ import pytest
 from scipy import stats
 
 from shaketable_lab import simulate
-from shaketable_lab.hosidf import (
-    NotASinusoidWarning,
-    analyze_harmonics,
-    analyze_simulation,
-    cut_periods,
-    f_critical,
-    single_sided_spectra,
-    static_hosidf,
-)
+from shaketable_lab.hosidf import (NotASinusoidWarning, analyze_harmonics, analyze_simulation,
+                                   cut_periods, f_critical, single_sided_spectra, static_hosidf)
 from shaketable_lab.hosidf.closed_loop import closed_loop_noise_floor
 from shaketable_lab.hosidf.noise_calibration import noise_only_analysis
 
@@ -248,12 +241,8 @@ def test_the_closed_loop_test_is_conservative_at_low_harmonics(linear_records):
 
 
 def test_calibration_rows_and_noise_floor_rows(linear_records):
-    from shaketable_lab.hosidf import (
-        calibration_rows,
-        closed_loop_noise_floor,
-        noise_floor_rows,
-        noise_only_analysis,
-    )
+    from shaketable_lab.hosidf import (calibration_rows, closed_loop_noise_floor, noise_floor_rows,
+                                       noise_only_analysis)
 
     rows = calibration_rows({"closed": linear_records, "white": noise_only_analysis(n_trials=300)},
                             etas=(0.9,))
@@ -264,11 +253,8 @@ def test_calibration_rows_and_noise_floor_rows(linear_records):
 
 
 def test_closed_loop_helpers_reject_bad_input():
-    from shaketable_lab.hosidf import (
-        closed_loop_calibration,
-        closed_loop_noise_analysis,
-        closed_loop_noise_floor,
-    )
+    from shaketable_lab.hosidf import (closed_loop_calibration, closed_loop_noise_analysis,
+                                       closed_loop_noise_floor)
 
     with pytest.raises(ValueError, match="seeds"):
         closed_loop_noise_analysis(seeds=[])

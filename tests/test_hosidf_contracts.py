@@ -16,20 +16,11 @@ its :class:`NotASinusoidWarning`; the names in :func:`cut_periods`' and
 import numpy as np
 import pytest
 
-from shaketable_lab.hosidf import (
-    NotASinusoidWarning,
-    analyze_harmonics,
-    calibration_rows,
-    check_fundamental,
-    closed_loop_noise_analysis,
-    closed_loop_noise_floor,
-    cut_periods,
-    flagged_fraction,
-    noise_only_analysis,
-    single_sided_spectra,
-    static_hosidf,
-    with_eta,
-)
+from shaketable_lab.hosidf import (NotASinusoidWarning, analyze_harmonics, calibration_rows,
+                                   check_fundamental, closed_loop_noise_analysis,
+                                   closed_loop_noise_floor, cut_periods, flagged_fraction,
+                                   noise_only_analysis, single_sided_spectra, static_hosidf,
+                                   with_eta)
 
 FS = 1000.0
 T = np.arange(5000) / FS

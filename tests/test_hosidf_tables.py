@@ -17,14 +17,8 @@ import math
 import numpy as np
 import pytest
 
-from shaketable_lab.hosidf import (
-    HarmonicAnalysis,
-    NoiseFloorPrediction,
-    calibration,
-    closed_loop_noise_floor,
-    noise_floor_rows,
-    noise_only_analysis,
-)
+from shaketable_lab.hosidf import (HarmonicAnalysis, NoiseFloorPrediction, calibration,
+                                   closed_loop_noise_floor, noise_floor_rows, noise_only_analysis)
 
 K, N, SEEDS, NOISE_M = 10, 9, 40, 1e-4
 

@@ -56,13 +56,8 @@ from fs_support import assert_one_hidden_probe_removed, umask, unlinks_seen
 import shaketable_lab.io as sio
 from shaketable_lab._validate import ParameterError, ParameterTypeError
 from shaketable_lab.friction import LuGre, Stribeck, Viscous
-from shaketable_lab.io import (
-    check_input_file,
-    check_output_path,
-    describe_path,
-    read_record,
-    write_record,
-)
+from shaketable_lab.io import (check_input_file, check_output_path, describe_path, read_record,
+                               write_record)
 from shaketable_lab.model.control_design import PAPER_GAINS, design_pd
 from shaketable_lab.model.plant import PAPER_PLANT
 from shaketable_lab.model.sampled_loop import delayed_loop_poles, sampled_loop_poles

@@ -14,13 +14,8 @@ from pathlib import Path
 
 import pytest
 from browser_support import launched_browser
-from jupyterlab_support import (
-    open_notebook,
-    run_all_cells,
-    running_jupyterlab,
-    wait_for_lab_image,
-    wait_until_idle,
-)
+from jupyterlab_support import (open_notebook, run_all_cells, running_jupyterlab,
+                                wait_for_lab_image, wait_until_idle)
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -13,13 +13,8 @@ from reference_solver import sampled_lugre_loop
 
 from shaketable_lab import PAPER_GAINS, Coulomb, simulate, simulate_batch
 from shaketable_lab.friction import LuGre, Stribeck
-from shaketable_lab.friction.experiments import (
-    breakaway_force,
-    frictional_lag,
-    presliding,
-    run_open_loop,
-    stick_slip,
-)
+from shaketable_lab.friction.experiments import (breakaway_force, frictional_lag, presliding,
+                                                 run_open_loop, stick_slip)
 from shaketable_lab.simulation import lugre_substeps_per_sample
 
 

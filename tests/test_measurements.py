@@ -9,14 +9,8 @@ import pytest
 from scipy import io as sio
 
 from shaketable_lab.cli import main
-from shaketable_lab.measurements import (
-    estimate_frequency,
-    ff_from_name,
-    harmonic_least_squares,
-    read_manifest,
-    read_measurement,
-    tune_from_records,
-)
+from shaketable_lab.measurements import (estimate_frequency, ff_from_name, harmonic_least_squares,
+                                         read_manifest, read_measurement, tune_from_records)
 
 FS, F0 = 1000.0, 2.0
 

@@ -7,12 +7,8 @@ from shaketable_lab import simulate
 from shaketable_lab.io import read_record
 from shaketable_lab.model.plant import PlantParameters
 from shaketable_lab.model.tables import SHAKE_TABLE_II
-from shaketable_lab.simulation.mystery import (
-    COULOMB_RANGE_A,
-    MASS_FACTOR_RANGE,
-    NOISE_RANGE_COUNTS,
-    MysteryTable,
-)
+from shaketable_lab.simulation.mystery import (COULOMB_RANGE_A, MASS_FACTOR_RANGE,
+                                               NOISE_RANGE_COUNTS, MysteryTable)
 
 
 def test_same_seed_same_table_and_records_and_different_seeds_differ():

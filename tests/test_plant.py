@@ -4,12 +4,8 @@ import control
 import numpy as np
 import pytest
 
-from shaketable_lab.model.plant import (
-    PAPER_PLANT,
-    PlantParameters,
-    open_loop_gain,
-    plant_transfer_function,
-)
+from shaketable_lab.model.plant import (PAPER_PLANT, PlantParameters, open_loop_gain,
+                                        plant_transfer_function)
 
 
 def test_paper_open_loop_gain_eq10():

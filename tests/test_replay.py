@@ -4,14 +4,8 @@ import numpy as np
 import pytest
 
 from shaketable_lab import PAPER_PLANT, Coulomb, Stribeck
-from shaketable_lab.earthquakes import (
-    DEFAULT_STROKE_M,
-    CommandLimits,
-    compare_controllers,
-    ilc_update,
-    replay,
-    table_command,
-)
+from shaketable_lab.earthquakes import (DEFAULT_STROKE_M, CommandLimits, compare_controllers,
+                                        ilc_update, replay, table_command)
 from shaketable_lab.earthquakes.ground_motion import G, el_centro_1940, kanai_tajimi
 
 

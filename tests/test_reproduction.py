@@ -67,22 +67,13 @@ from shaketable_lab import Viscous, simulate
 from shaketable_lab.hosidf import f_critical
 from shaketable_lab.model.control_design import PAPER_GAINS, PDGains
 from shaketable_lab.model.sampled_loop import sampled_loop_poles
-from shaketable_lab.reproduction import (
-    FFOptVersusNoise,
-    bessel_equivalent_eta,
-    equation_readings,
-    estimated_ff_opt_measured,
-    ff_opt_versus_noise,
-    mean_measured_sign,
-    measured_sign_agreement,
-    measured_sign_fourier_coefficients,
-    p_only_loop_poles,
-    predicted_tracking_error,
-    residual_harmonics,
-    reversal_lag_harmonics,
-    sign_agreement_probability,
-    ziegler_nichols_rows,
-)
+from shaketable_lab.reproduction import (FFOptVersusNoise, bessel_equivalent_eta, equation_readings,
+                                         estimated_ff_opt_measured, ff_opt_versus_noise,
+                                         mean_measured_sign, measured_sign_agreement,
+                                         measured_sign_fourier_coefficients, p_only_loop_poles,
+                                         predicted_tracking_error, residual_harmonics,
+                                         reversal_lag_harmonics, sign_agreement_probability,
+                                         ziegler_nichols_rows)
 from shaketable_lab.theory import sign_fourier_coefficients
 
 STEP_MAX = 0.1 * 2 * math.pi * 1.0 / 10_000.0  # A ω0 T, m

@@ -3,12 +3,8 @@ import math
 import numpy as np
 import pytest
 
-from shaketable_lab.simulation.signals import (
-    SampledReference,
-    SineReference,
-    as_generator,
-    uniform_noise,
-)
+from shaketable_lab.simulation.signals import (SampledReference, SineReference, as_generator,
+                                               uniform_noise)
 
 
 def test_sine_reference_and_derivatives():

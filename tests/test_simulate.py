@@ -5,16 +5,8 @@ import numpy as np
 import pytest
 from reference_solver import continuous_loop, sampled_loop
 
-from shaketable_lab import (
-    PAPER_GAINS,
-    Coulomb,
-    NoFriction,
-    SampledReference,
-    Stribeck,
-    Viscous,
-    simulate,
-    simulate_batch,
-)
+from shaketable_lab import (PAPER_GAINS, Coulomb, NoFriction, SampledReference, Stribeck, Viscous,
+                            simulate, simulate_batch)
 from shaketable_lab.friction import Coulomb, LuGre, Stribeck, Viscous
 from shaketable_lab.model.control_design import closed_loop_transfer_function
 from shaketable_lab.model.sampled_loop import minimum_stable_sample_rate
@@ -415,12 +407,9 @@ def test_delayed_linear_loop_matches_its_discrete_transfer_function(N):
 
 def test_delay_stability_limit_is_computed_checked_and_real():
     from shaketable_lab.model.sampled_loop import _characteristic as _delayed_characteristic
-    from shaketable_lab.model.sampled_loop import (
-        delayed_loop_poles,
-        largest_stable_delay,
-        sampled_characteristic_polynomial,
-        sampled_loop_poles,
-    )
+    from shaketable_lab.model.sampled_loop import (delayed_loop_poles, largest_stable_delay,
+                                                   sampled_characteristic_polynomial,
+                                                   sampled_loop_poles)
     from shaketable_lab.simulation import _kernel
 
     g = PAPER_GAINS

@@ -5,11 +5,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from shaketable_lab.earthquakes.ground_motion import el_centro_1940
-from shaketable_lab.earthquakes.response_spectra import (
-    _transition,
-    default_periods,
-    response_spectrum,
-)
+from shaketable_lab.earthquakes.response_spectra import (_transition, default_periods,
+                                                         response_spectrum)
 
 
 def test_el_centro_spectrum_matches_chopra():

@@ -3,16 +3,8 @@
 import numpy as np
 import pytest
 
-from shaketable_lab import (
-    Coulomb,
-    NoFriction,
-    Stribeck,
-    Viscous,
-    simulate,
-    simulate_batch,
-    studies,
-    theory,
-)
+from shaketable_lab import (Coulomb, NoFriction, Stribeck, Viscous, simulate, simulate_batch,
+                            studies, theory)
 from shaketable_lab.hosidf import analyze_simulation
 from shaketable_lab.tuning import hosidf_cost
 

@@ -5,14 +5,8 @@ import pytest
 
 from shaketable_lab import PAPER_PLANT, SampledReference, simulate, simulate_batch
 from shaketable_lab.model.control_design import design_pd
-from shaketable_lab.model.tables import (
-    SHAKE_TABLE_II,
-    STANDARD_GRAVITY_M_S2,
-    TABLES,
-    TableLimits,
-    TablePreset,
-    get_table,
-)
+from shaketable_lab.model.tables import (SHAKE_TABLE_II, STANDARD_GRAVITY_M_S2, TABLES, TableLimits,
+                                         TablePreset, get_table)
 
 
 def test_shake_table_ii_constants():

@@ -6,11 +6,9 @@ import pytest
 from shaketable_lab import Coulomb, simulate, theory
 from shaketable_lab.hosidf import analyze_simulation, static_hosidf
 from shaketable_lab.model.control_design import PAPER_GAINS
-from shaketable_lab.model.sampled_loop import (
-    minimum_stable_sample_rate,
-    sampled_characteristic_polynomial,
-    sampled_loop_poles,
-)
+from shaketable_lab.model.sampled_loop import (minimum_stable_sample_rate,
+                                               sampled_characteristic_polynomial,
+                                               sampled_loop_poles)
 
 
 def _longest_stick_s(res):

@@ -8,13 +8,8 @@ from shaketable_lab import Coulomb, simulate, theory
 from shaketable_lab.friction import Coulomb
 from shaketable_lab.hosidf import analyze_simulation
 from shaketable_lab.simulation import simulate_batch
-from shaketable_lab.tuning import (
-    cost_across_seeds,
-    cost_weakness_examples,
-    optimum_by_method,
-    tune_feedforward,
-    zero_cost_band,
-)
+from shaketable_lab.tuning import (cost_across_seeds, cost_weakness_examples, optimum_by_method,
+                                   tune_feedforward, zero_cost_band)
 from shaketable_lab.tuning.explanations import cost_shape_rows
 from shaketable_lab.tuning.search import batch_costs, tune_feedforward
 from shaketable_lab.tuning.weaknesses import optimum_by_method, significance_across_seeds

@@ -25,15 +25,9 @@ from shaketable_lab.friction import Coulomb
 from shaketable_lab.hosidf import analyze_harmonics, analyze_simulation
 from shaketable_lab.model.control_design import PAPER_GAINS, design_pd
 from shaketable_lab.simulation import MAX_CURRENT_A
-from shaketable_lab.tuning import (
-    SeedStudy,
-    feedforward_residual,
-    hosidf_cost,
-    predicted_band_half_width,
-    significance_across_seeds,
-    tune_feedforward,
-    zero_cost_band,
-)
+from shaketable_lab.tuning import (SeedStudy, feedforward_residual, hosidf_cost,
+                                   predicted_band_half_width, significance_across_seeds,
+                                   tune_feedforward, zero_cost_band)
 from shaketable_lab.tuning.search import batch_costs, choose_optimum
 
 # --- SeedStudy -------------------------------------------------------------------------------

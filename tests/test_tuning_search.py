@@ -7,13 +7,8 @@ import shaketable_lab.tuning.search as search
 from shaketable_lab import Coulomb, simulate
 from shaketable_lab.hosidf import MIN_MOTION_RATIO, analyze_simulation
 from shaketable_lab.tuning import hosidf_cost, tune_feedforward
-from shaketable_lab.tuning.search import (
-    batch_costs,
-    choose_optimum,
-    coarse_grid,
-    refinement_interval,
-    refinement_points,
-)
+from shaketable_lab.tuning.search import (batch_costs, choose_optimum, coarse_grid,
+                                          refinement_interval, refinement_points)
 
 
 def test_coarse_grid_is_uniform_and_starts_at_zero():

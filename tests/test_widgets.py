@@ -5,18 +5,10 @@ import json
 import numpy as np
 import pytest
 
-from shaketable_lab.widgets import (
-    FRAME_BUDGET,
-    STATIC_GRIDS,
-    LabExplorer,
-    LabModel,
-    LabSettings,
-    allowed_f0,
-    frame_alt_texts,
-    render_static_frames,
-    static_fallback_html,
-)
-from shaketable_lab.widgets.explorer import CONTROLS, FF_FIELD, Control
+from shaketable_lab.widgets import (FRAME_BUDGET, STATIC_GRIDS, LabExplorer, LabModel, LabSettings,
+                                    allowed_f0, frame_alt_texts, render_static_frames,
+                                    static_fallback_html)
+from shaketable_lab.widgets.controls import CONTROLS, FF_FIELD, Control
 
 
 @pytest.fixture(scope="module")

@@ -6,13 +6,9 @@ import numpy as np
 
 from shaketable_lab.course import exercise
 from shaketable_lab.friction import NoFriction
-from shaketable_lab.model.control_design import (
-    PAPER_GAINS,
-    closed_loop_peak,
-    derivative_cutoff_for_noise_current,
-    design_pd,
-    step_overshoot_percent,
-)
+from shaketable_lab.model.control_design import (PAPER_GAINS, closed_loop_peak,
+                                                 derivative_cutoff_for_noise_current, design_pd,
+                                                 step_overshoot_percent)
 from shaketable_lab.model.sampled_loop import minimum_stable_sample_rate
 from shaketable_lab.simulation import simulate
 

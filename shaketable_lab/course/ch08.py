@@ -7,11 +7,8 @@ from scipy.optimize import brentq
 from shaketable_lab.course import exercise
 from shaketable_lab.model.plant import PlantParameters
 from shaketable_lab.reproduction import compare_compensation, predicted_tracking_error
-from shaketable_lab.theory import (
-    predicted_harmonics,
-    process_sensitivity,
-    sign_fourier_coefficients,
-)
+from shaketable_lab.theory import (predicted_harmonics, process_sensitivity,
+                                   sign_fourier_coefficients)
 from shaketable_lab.tuning import tune_feedforward
 
 __all__: list[str] = []

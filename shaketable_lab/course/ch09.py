@@ -8,17 +8,10 @@ from scipy.optimize import brentq
 
 from shaketable_lab.course import exercise
 from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
-from shaketable_lab.reproduction import (
-    PAPER,
-    bessel_equivalent_eta,
-    estimated_ff_opt_measured,
-    ff_conventions,
-    ff_opt_versus_noise,
-    measured_sign_fourier_coefficients,
-    p_only_loop_poles,
-    predicted_tracking_error,
-    sign_agreement_probability,
-)
+from shaketable_lab.reproduction import (PAPER, bessel_equivalent_eta, estimated_ff_opt_measured,
+                                         ff_conventions, ff_opt_versus_noise,
+                                         measured_sign_fourier_coefficients, p_only_loop_poles,
+                                         predicted_tracking_error, sign_agreement_probability)
 from shaketable_lab.theory import sign_fourier_coefficients
 
 __all__: list[str] = []

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from shaketable_lab.course import exercise
-from shaketable_lab.course.ch13 import hidden_optimum
+from shaketable_lab.studies.real_table import hidden_optimum
 from shaketable_lab.hosidf import analyze_harmonics
 from shaketable_lab.io import write_record
 from shaketable_lab.measurements import analyze_measurement, read_measurement, tune_from_records

@@ -50,39 +50,16 @@ controllers, ILC, :data:`~shaketable_lab.earthquakes.controllers.CONTROLLERS` an
 comparisons).
 """
 
-from shaketable_lab.earthquakes.command import (
-                                                     DEFAULT_STROKE_M,
-                                                     MAX_COMMAND_M,
-                                                     MIN_COMMAND_M,
-                                                     CommandLimits,
-                                                     TableCommand,
-                                                     double_integral,
-                                                     table_command,
-)
-from shaketable_lab.earthquakes.controllers import (
-                                                     CONTROLLERS,
-                                                     RatioStudy,
-                                                     ReplayResult,
-                                                     compare_controllers,
-                                                     ilc_update,
-                                                     replay,
-                                                     spectrum_ratio_study,
-)
-from shaketable_lab.earthquakes.ground_motion import (
-                                                     MAX_PGA_G,
-                                                     G,
-                                                     GroundMotion,
-                                                     el_centro_1940,
-                                                     kanai_tajimi,
-                                                     read_at2,
-                                                     read_plain,
-)
-from shaketable_lab.earthquakes.response_spectra import (
-                                                     SAMPLES_PER_PERIOD,
-                                                     ResponseSpectrum,
-                                                     default_periods,
-                                                     response_spectrum,
-)
+from shaketable_lab.earthquakes.command import (DEFAULT_STROKE_M, MAX_COMMAND_M, MIN_COMMAND_M,
+                                                CommandLimits, TableCommand, double_integral,
+                                                table_command)
+from shaketable_lab.earthquakes.controllers import (CONTROLLERS, RatioStudy, ReplayResult,
+                                                    compare_controllers, ilc_update, replay,
+                                                    spectrum_ratio_study)
+from shaketable_lab.earthquakes.ground_motion import (MAX_PGA_G, G, GroundMotion, el_centro_1940,
+                                                      kanai_tajimi, read_at2, read_plain)
+from shaketable_lab.earthquakes.response_spectra import (SAMPLES_PER_PERIOD, ResponseSpectrum,
+                                                         default_periods, response_spectrum)
 
 __all__ = ["G", "MAX_PGA_G", "GroundMotion", "el_centro_1940", "kanai_tajimi", "read_at2",
            "read_plain", "ResponseSpectrum", "response_spectrum", "default_periods",

@@ -17,11 +17,8 @@ import numpy as np
 from shaketable_lab import _validate
 from shaketable_lab.earthquakes.command import TableCommand, table_command
 from shaketable_lab.earthquakes.ground_motion import G
-from shaketable_lab.earthquakes.response_spectra import (
-    ResponseSpectrum,
-    default_periods,
-    response_spectrum,
-)
+from shaketable_lab.earthquakes.response_spectra import (ResponseSpectrum, default_periods,
+                                                         response_spectrum)
 from shaketable_lab.friction import Coulomb, Friction
 
 __all__ = ["ReplayResult", "replay", "ilc_update", "compare_controllers", "spectrum_ratio_study",

@@ -1,6 +1,6 @@
 """Figures of the real-table chapter (13): envelope, encoder, current limit, LuGre and the mystery table.
 
-Each function draws results it is given — from ``shaketable_lab.course.ch13``,
+Each function draws results it is given — from ``shaketable_lab.studies.real_table``,
 :mod:`shaketable_lab.friction.experiments` or a mystery table's record — and
 computes nothing of its own beyond unit conversions.  Every axis carries its
 unit, every curve its own colour and line style.
@@ -34,7 +34,7 @@ def envelope_figure(env: dict, points=(), *, coulomb_a: float = 2.0):
     Parameters
     ----------
     env : dict
-        From ``shaketable_lab.course.ch13.envelope``: ``f_hz`` and the
+        From ``shaketable_lab.studies.real_table.envelope``: ``f_hz`` and the
         amplitude limits ``stroke``, ``acceleration``, ``current``, ``kick``
         and ``safe``, m.
     points : sequence of (str, float, float)
@@ -187,7 +187,7 @@ def clipping_figure(study: dict):
     Parameters
     ----------
     study : dict
-        From ``shaketable_lab.course.ch13.clipping_study``.
+        From ``shaketable_lab.studies.real_table.clipping_study``.
 
     Returns
     -------
@@ -303,7 +303,7 @@ def lugre_residual_figure(rows):
     Parameters
     ----------
     rows : list of dict
-        From ``shaketable_lab.course.ch13.lugre_sweep``.
+        From ``shaketable_lab.studies.real_table.lugre_sweep``.
 
     Returns
     -------

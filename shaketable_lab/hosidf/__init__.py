@@ -63,30 +63,14 @@ cutting, single-sided spectra), ``analysis`` (H_k, Eq. 3–6 and the F-test), ``
 (the noise floor and calibration in closed loop); every public name is re-exported here.
 """
 
-from shaketable_lab.hosidf.analysis import (
-                                            DEFAULT_FLOOR_RATIO,
-                                            MIN_MOTION_RATIO,
-                                            HarmonicAnalysis,
-                                            NotASinusoidWarning,
-                                            analyze_harmonics,
-                                            analyze_simulation,
-                                            check_fundamental,
-                                            f_critical,
-)
-from shaketable_lab.hosidf.closed_loop import (
-                                            NoiseFloorPrediction,
-                                            calibration_rows,
-                                            closed_loop_calibration,
-                                            closed_loop_noise_analysis,
-                                            closed_loop_noise_floor,
-                                            noise_floor_rows,
-)
-from shaketable_lab.hosidf.noise_calibration import (
-                                            calibration,
-                                            flagged_fraction,
-                                            noise_only_analysis,
-                                            with_eta,
-)
+from shaketable_lab.hosidf.analysis import (DEFAULT_FLOOR_RATIO, MIN_MOTION_RATIO, HarmonicAnalysis,
+                                            NotASinusoidWarning, analyze_harmonics,
+                                            analyze_simulation, check_fundamental, f_critical)
+from shaketable_lab.hosidf.closed_loop import (NoiseFloorPrediction, calibration_rows,
+                                               closed_loop_calibration, closed_loop_noise_analysis,
+                                               closed_loop_noise_floor, noise_floor_rows)
+from shaketable_lab.hosidf.noise_calibration import (calibration, flagged_fraction,
+                                                     noise_only_analysis, with_eta)
 from shaketable_lab.hosidf.spectra import cut_periods, single_sided_spectra
 from shaketable_lab.hosidf.static import static_hosidf
 

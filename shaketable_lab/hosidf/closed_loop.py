@@ -19,13 +19,8 @@ import numpy as np
 from scipy import special  # the F distribution without scipy.stats' 1 s import
 
 from shaketable_lab import _validate
-from shaketable_lab.hosidf.analysis import (
-    DEFAULT_FLOOR_RATIO,
-    HarmonicAnalysis,
-    _frozen,
-    analyze_simulation,
-    f_critical,
-)
+from shaketable_lab.hosidf.analysis import (DEFAULT_FLOOR_RATIO, HarmonicAnalysis, _frozen,
+                                            analyze_simulation, f_critical)
 from shaketable_lab.hosidf.noise_calibration import flagged_fraction, noise_only_analysis, with_eta  # noqa: F401 (the doctests use noise_only_analysis)
 
 __all__ = ["closed_loop_noise_analysis", "closed_loop_calibration", "NoiseFloorPrediction",

@@ -50,13 +50,8 @@ from shaketable_lab.hosidf.least_squares import estimate_frequency, harmonic_lea
 from shaketable_lab.measurements.analysis import MeasuredAnalysis, analyze_measurement
 from shaketable_lab.measurements.reading import TIME_UNITS, read_measurement
 from shaketable_lab.measurements.record import Measurement
-from shaketable_lab.measurements.sweep import (
-                                               SweepResult,
-                                               SweepRun,
-                                               ff_from_name,
-                                               read_manifest,
-                                               tune_from_records,
-)
+from shaketable_lab.measurements.sweep import (SweepResult, SweepRun, ff_from_name, read_manifest,
+                                               tune_from_records)
 
 __all__ = ["TIME_UNITS", "Measurement", "read_measurement", "estimate_frequency",
            "harmonic_least_squares", "MeasuredAnalysis", "analyze_measurement",

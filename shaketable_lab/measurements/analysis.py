@@ -16,12 +16,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from shaketable_lab import _validate
-from shaketable_lab.hosidf.least_squares import (
-    _robust_noise,
-    estimate_frequency,
-    harmonic_least_squares,
-    sine_fit,
-)
+from shaketable_lab.hosidf.least_squares import (_robust_noise, estimate_frequency,
+                                                 harmonic_least_squares, sine_fit)
 from shaketable_lab.measurements.record import Measurement
 
 if TYPE_CHECKING:  # annotations only (hosidf is imported on use)
@@ -290,13 +286,8 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
     TypeError
         For a ``measurement`` or ``method`` of the wrong type.
     """
-    from shaketable_lab.hosidf import (
-        DEFAULT_FLOOR_RATIO,
-        MIN_MOTION_RATIO,
-        HarmonicAnalysis,
-        analyze_harmonics,
-        check_fundamental,
-    )
+    from shaketable_lab.hosidf import (DEFAULT_FLOOR_RATIO, MIN_MOTION_RATIO, HarmonicAnalysis,
+                                       analyze_harmonics, check_fundamental)
     from shaketable_lab.tuning.costs import _check_method, hosidf_cost
 
     m = measurement

@@ -26,15 +26,9 @@ from functools import lru_cache
 import numpy as np
 
 from shaketable_lab import _validate
-from shaketable_lab.model.control_design import (
-    PAPER_GAINS,
-    PDGains,
-    _loop_zeta_omega,
-    check_gains,
-    derivative_filter_coefficient,
-    noise_current_rms,
-    peak_magnitude,
-)
+from shaketable_lab.model.control_design import (PAPER_GAINS, PDGains, _loop_zeta_omega,
+                                                 check_gains, derivative_filter_coefficient,
+                                                 noise_current_rms, peak_magnitude)
 
 __all__ = ["sampled_characteristic_polynomial", "sampled_loop_poles", "is_sampled_loop_stable",
            "minimum_stable_sample_rate", "minimum_stable_derivative_cutoff", "JuryConditions",

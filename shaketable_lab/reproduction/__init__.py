@@ -43,30 +43,20 @@ paper's numbers), ``table`` (the paper-versus-ours table, :func:`markdown_table`
 ``measured_sign``, ``gains`` and ``readings``; every public name is re-exported here.
 """
 
-from shaketable_lab.reproduction.comparison import (
-                                                    CompensationComparison,
-                                                    ResidualCase,
-                                                    TrackingErrorPrediction,
-                                                    compare_compensation,
-                                                    harmonic_suppression,
-                                                    predicted_tracking_error,
-                                                    residual_harmonics,
-                                                    reversal_lag_harmonics,
-                                                    reversal_lag_window_s,
-)
+from shaketable_lab.reproduction.comparison import (CompensationComparison, ResidualCase,
+                                                    TrackingErrorPrediction, compare_compensation,
+                                                    harmonic_suppression, predicted_tracking_error,
+                                                    residual_harmonics, reversal_lag_harmonics,
+                                                    reversal_lag_window_s)
 from shaketable_lab.reproduction.conventions import Convention, ff_conventions
 from shaketable_lab.reproduction.gains import p_only_loop_poles, ziegler_nichols_rows
-from shaketable_lab.reproduction.measured_sign import (
-                                                    MEASURED_SIGN_NOISE_LEVELS_M,
-                                                    FFOptVersusNoise,
-                                                    SignAgreement,
-                                                    estimated_ff_opt_measured,
-                                                    ff_opt_versus_noise,
-                                                    mean_measured_sign,
-                                                    measured_sign_agreement,
-                                                    measured_sign_fourier_coefficients,
-                                                    sign_agreement_probability,
-)
+from shaketable_lab.reproduction.measured_sign import (MEASURED_SIGN_NOISE_LEVELS_M,
+                                                       FFOptVersusNoise, SignAgreement,
+                                                       estimated_ff_opt_measured,
+                                                       ff_opt_versus_noise, mean_measured_sign,
+                                                       measured_sign_agreement,
+                                                       measured_sign_fourier_coefficients,
+                                                       sign_agreement_probability)
 from shaketable_lab.reproduction.paper import PAPER, PAPER_NOISE_M, PAPER_STATED_NOISE_M
 from shaketable_lab.reproduction.readings import bessel_equivalent_eta, equation_readings
 from shaketable_lab.reproduction.table import markdown_table, reproduce

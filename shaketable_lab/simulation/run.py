@@ -57,20 +57,11 @@ from shaketable_lab.friction import Friction, LuGre
 from shaketable_lab.model.control_design import PDGains, derivative_filter_coefficient
 from shaketable_lab.model.plant import PlantParameters
 from shaketable_lab.model.tables import TableLimits, TablePreset
-from shaketable_lab.simulation.budgets import (
-    _check_lugre_substeps,
-    _check_work,
-    lugre_substeps_per_sample,
-)
+from shaketable_lab.simulation.budgets import (_check_lugre_substeps, _check_work,
+                                               lugre_substeps_per_sample)
 from shaketable_lab.simulation.results import BatchResult, SimulationResult
-from shaketable_lab.simulation.settings import (
-    MAX_CURRENT_A,
-    LoopSettings,
-    _check_ff_gains,
-    _check_friction,
-    _check_store,
-    _loop_settings,
-)
+from shaketable_lab.simulation.settings import (MAX_CURRENT_A, LoopSettings, _check_ff_gains,
+                                                _check_friction, _check_store, _loop_settings)
 from shaketable_lab.simulation.signals import SampledReference, SineReference, uniform_noise
 
 __all__ = ["simulate", "simulate_batch"]

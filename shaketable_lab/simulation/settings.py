@@ -16,19 +16,11 @@ import numpy as np
 
 from shaketable_lab import _validate
 from shaketable_lab.friction import Coulomb, Friction
-from shaketable_lab.model.control_design import (
-    PAPER_GAINS,
-    PDGains,
-    derivative_filter_coefficient,
-    design_pd,
-)
+from shaketable_lab.model.control_design import (PAPER_GAINS, PDGains,
+                                                 derivative_filter_coefficient, design_pd)
 from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
-from shaketable_lab.model.sampled_loop import (
-    delayed_loop_poles,
-    is_sampled_loop_stable,
-    largest_stable_delay,
-    minimum_stable_sample_rate,
-)
+from shaketable_lab.model.sampled_loop import (delayed_loop_poles, is_sampled_loop_stable,
+                                               largest_stable_delay, minimum_stable_sample_rate)
 from shaketable_lab.model.tables import TableLimits, get_table
 from shaketable_lab.simulation.budgets import run_memory_bytes
 from shaketable_lab.simulation.signals import SampledReference, SineReference

@@ -45,26 +45,15 @@ stick time, the prediction-versus-simulator row), ``operating`` (the operating m
 """
 
 from shaketable_lab.studies.ff_survey import FFOptimum, ff_optimum_survey
-from shaketable_lab.studies.friction_levels import (
-                                             effective_friction_levels,
-                                             measured_friction_levels,
-                                             predicted_ff_optimum,
-                                             predicted_friction_harmonics,
-                                             stribeck_level_formula,
-)
-from shaketable_lab.studies.linear_error import (
-                                             linear_error_rms_m,
-                                             loop_lag_deg,
-                                             noise_error_rms_m,
-                                             predicted_fundamental,
-                                             velocity_dither_m_s,
-)
-from shaketable_lab.studies.mismatch import (
-                                             DEFAULT_NOISE_M,
-                                             MismatchCase,
-                                             controller_comparison,
-                                             model_mismatch,
-)
+from shaketable_lab.studies.friction_levels import (effective_friction_levels,
+                                                    measured_friction_levels, predicted_ff_optimum,
+                                                    predicted_friction_harmonics,
+                                                    stribeck_level_formula)
+from shaketable_lab.studies.linear_error import (linear_error_rms_m, loop_lag_deg,
+                                                 noise_error_rms_m, predicted_fundamental,
+                                                 velocity_dither_m_s)
+from shaketable_lab.studies.mismatch import (DEFAULT_NOISE_M, MismatchCase, controller_comparison,
+                                             model_mismatch)
 from shaketable_lab.studies.operating import OperatingMap, operating_map
 from shaketable_lab.studies.runs import comparison_row, default_periods, stick_time_per_reversal_s
 

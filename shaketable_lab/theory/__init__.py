@@ -49,33 +49,16 @@ against the simulator); every public name is re-exported here.
 """
 
 from shaketable_lab.theory.balance import friction_equivalent_damping, harmonic_balance_fundamental
-from shaketable_lab.theory.checks import (
-                                                       fundamental_table,
-                                                       harmonic_formula_error,
-                                                       harmonic_table,
-                                                       stick_table,
-)
-from shaketable_lab.theory.describing_function import (
-                                                       sign_describing_function,
-                                                       sign_fourier_coefficients,
-                                                       sign_hosidf,
-)
-from shaketable_lab.theory.harmonics import (
-                                                       friction_waveform,
-                                                       predicted_harmonics,
-                                                       predicted_spectrum,
-)
+from shaketable_lab.theory.checks import (fundamental_table, harmonic_formula_error, harmonic_table,
+                                          stick_table)
+from shaketable_lab.theory.describing_function import (sign_describing_function,
+                                                       sign_fourier_coefficients, sign_hosidf)
+from shaketable_lab.theory.harmonics import (friction_waveform, predicted_harmonics,
+                                             predicted_spectrum)
 from shaketable_lab.theory.loop import process_sensitivity, tracking_response
-from shaketable_lab.theory.sticking import (
-                                                       StickPhases,
-                                                       measured_sticks,
-                                                       no_stick_ff_a,
-                                                       stick_current_a,
-                                                       stick_ramp_current_a,
-                                                       stick_threshold_a,
-                                                       stick_time_s,
-                                                       sticks_at_reversal,
-)
+from shaketable_lab.theory.sticking import (StickPhases, measured_sticks, no_stick_ff_a,
+                                            stick_current_a, stick_ramp_current_a,
+                                            stick_threshold_a, stick_time_s, sticks_at_reversal)
 
 __all__ = ["process_sensitivity", "sign_fourier_coefficients", "sign_describing_function",
            "sign_hosidf", "tracking_response", "predicted_harmonics", "predicted_spectrum",

@@ -58,21 +58,12 @@ every public name is re-exported here.
 """
 
 from shaketable_lab.tuning.costs import COST_LABELS, COST_METHODS, hosidf_cost, zero_cost_band
-from shaketable_lab.tuning.explanations import (
-                                              BandPrediction,
-                                              FeedforwardResidual,
-                                              cost_shape_rows,
-                                              feedforward_residual,
-                                              predicted_band_half_width,
-)
+from shaketable_lab.tuning.explanations import (BandPrediction, FeedforwardResidual,
+                                                cost_shape_rows, feedforward_residual,
+                                                predicted_band_half_width)
 from shaketable_lab.tuning.search import TuningResult, tune_feedforward
-from shaketable_lab.tuning.weaknesses import (
-                                              SeedStudy,
-                                              cost_across_seeds,
-                                              cost_weakness_examples,
-                                              optimum_by_method,
-                                              significance_across_seeds,
-)
+from shaketable_lab.tuning.weaknesses import (SeedStudy, cost_across_seeds, cost_weakness_examples,
+                                              optimum_by_method, significance_across_seeds)
 
 __all__ = ["COST_METHODS", "COST_LABELS", "hosidf_cost", "TuningResult", "tune_feedforward",
            "zero_cost_band", "cost_weakness_examples", "cost_across_seeds", "optimum_by_method",

@@ -17,14 +17,8 @@ import numpy as np
 from shaketable_lab import _validate
 from shaketable_lab.friction import Coulomb
 from shaketable_lab.hosidf import analyze_simulation
-from shaketable_lab.simulation import (
-    MAX_AMPLITUDE_M,
-    MAX_CURRENT_A,
-    MAX_NOISE_M,
-    run_memory_bytes,
-    simulate,
-    simulate_batch,
-)
+from shaketable_lab.simulation import (MAX_AMPLITUDE_M, MAX_CURRENT_A, MAX_NOISE_M,
+                                       run_memory_bytes, simulate, simulate_batch)
 from shaketable_lab.tuning import hosidf_cost, tune_feedforward, zero_cost_band
 
 __all__ = ["FS_HZ", "NO_MOTION_FRACTION", "allowed_f0", "LabSettings", "LabNote", "LabView", "LabModel",
