@@ -1,6 +1,6 @@
 # shaketable-lab: two commands for everyone.
 #   make book   build the HTML book into _build/html (creates .venv on first use)
-#   make test   build the book, then run every test (unit, doctests, nbval, browser)
+#   make test   build the book and run every test (unit, doctests, browser, JupyterLab) in two lanes
 # Building needs Python and make only (MathJax comes from the pip package sphinx-mathjax-offline);
 # npm is used by `make test` alone, for axe-core, the accessibility checker the browser test runs.
 PYTHON ?= python3
@@ -11,7 +11,7 @@ AXE    := node_modules/axe-core/axe.min.js
 FRAMES := book/_offline/_lab/.rendered
 LIBSTAMP := _build/.library-stamp
 
-.PHONY: book pdf test lab clean benchmark axe mutation
+.PHONY: book pdf test lab clean benchmark axe mutation test-built test-unit nbval
 
 $(STAMP): requirements.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 10), "Python 3.10+ is needed"'
@@ -56,8 +56,28 @@ pdf: book
 	$(BIN)/jupyter-book build . --builder pdflatex --keep-going
 	@test -s _build/latex/shaketable-lab.pdf && echo "PDF: _build/latex/shaketable-lab.pdf"
 
-test: book pdf axe
-	$(BIN)/python -m pytest tests shaketable_lab --nbval-lax book
+# The tests in two lanes that share the 2 cores: the built book's (the build executes every
+# chapter once and fails on an error in any cell; then the PDF, the browser and accessibility
+# tests and the checks of the written pages) beside the rest (unit tests and doctests with
+# pytest-xdist, then every chapter run in JupyterLab). Measured times: README, "Tests".
+BUILT_TESTS := tests/test_book_browser.py tests/test_book_pdf.py tests/test_course_book.py
+LAB_TESTS   := tests/test_jupyterlab_chapters.py tests/test_jupyterlab.py
+PYTEST      := $(BIN)/python -m pytest -p no:cacheprovider
+
+test: $(STAMP)
+	$(MAKE) --no-print-directory -j2 test-built test-unit
+
+test-built: book pdf axe
+	$(PYTEST) $(BUILT_TESTS)
+
+test-unit: $(STAMP)
+	$(PYTEST) -n 2 tests shaketable_lab $(foreach t,$(BUILT_TESTS) $(LAB_TESTS),--ignore=$(t))
+	$(PYTEST) $(LAB_TESTS)
+
+# every chapter through nbval, as a course's own CI would run them (the book build already fails
+# on an error in any cell; this is the same check in nbval's terms, on demand)
+nbval: $(STAMP)
+	$(PYTEST) --nbval-lax book
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab book/

@@ -1,11 +1,11 @@
 """shaketable_lab — feedforward friction compensation on a shake table by HOSIDFs.
 
 A teaching library that reproduces *Feedforward Friction Compensator Design
-for Shake Table System* (Ç.Ü. Müh. Mim. Fak. Dergisi 34(1), 2019).  Its floors
-import one way::
+for Shake Table System* (Ç.Ü. Müh. Mim. Fak. Dergisi 34(1), 2019).  It is grouped by
+domain, and its rooms import one way::
 
-    plant, friction, signals -> control_design -> simulate -> hosidf -> tuning
-        -> paper (reproduction), figures, widgets, cli
+    model, friction -> simulation -> hosidf -> measurements, tuning -> reproduction, studies
+        earthquakes beside them; theory (predictions); figures, widgets, course, cli on top
 
 ``import shaketable_lab`` loads nothing heavy: the names below are imported
 from their modules on first use.  numba (the simulator's compiled kernel)

@@ -41,6 +41,7 @@ from numbers import Integral, Real
 import numpy as np
 
 __all__ = [
+    "NamedParameterError",
     "ParameterError",
     "ParameterTypeError",
     "show",
@@ -70,8 +71,13 @@ __all__ = [
 ]
 
 
-class ParameterError(ValueError):
-    """A parameter with a value outside what is allowed.
+class NamedParameterError(Exception):
+    """The base of the library's argument errors: a message that names the parameters at fault.
+
+    Its two kinds follow Python's (and python-control's) convention: :class:`ParameterError`
+    is a :class:`ValueError` (a value outside what is allowed), :class:`ParameterTypeError` a
+    :class:`TypeError` (an argument of the wrong type).  The command line renders either with
+    its option names instead of the library's (:meth:`render`).
 
     Parameters
     ----------
@@ -85,6 +91,7 @@ class ParameterError(ValueError):
     parameters : tuple of str
         ``names``.
     """
+
 
     def __init__(self, template: str, *names: str):
         self.template = template
@@ -102,8 +109,28 @@ class ParameterError(ValueError):
         return self.template.format(*(aliases.get(n, n) for n in self.parameters))
 
 
-class ParameterTypeError(ParameterError, TypeError):
-    """A parameter of the wrong type (a :class:`TypeError`, and a :class:`ValueError`)."""
+class ParameterError(NamedParameterError, ValueError):
+    """A parameter with a value outside what is allowed (a :class:`ValueError`).
+
+    Parameters
+    ----------
+    template : str
+        The message with ``{0}``, ``{1}``, … where the parameters' names go.
+    *names : str
+        The parameters named in the message; the first is the one at fault.
+    """
+
+
+class ParameterTypeError(NamedParameterError, TypeError):
+    """A parameter of the wrong type (a :class:`TypeError`, not a :class:`ValueError`).
+
+    Parameters
+    ----------
+    template : str
+        The message with ``{0}``, ``{1}``, … where the parameters' names go.
+    *names : str
+        The parameters named in the message; the first is the one at fault.
+    """
 
 
 def show(value, limit: int = 40) -> str:

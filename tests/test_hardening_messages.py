@@ -136,7 +136,7 @@ def test_the_whole_multiple_rule_exists_once():
 def test_wrong_types_raise_type_error_naming_the_argument(call, name):
     with pytest.raises(TypeError, match=f"^{name} must") as info:
         call()
-    assert isinstance(info.value, ValueError)  # old `except ValueError` code keeps working
+    assert not isinstance(info.value, ValueError)  # one convention: a wrong type is a TypeError
     assert info.value.parameters[0] == name
 
 

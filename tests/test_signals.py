@@ -70,10 +70,12 @@ def test_zero_noise_is_zeros():
     np.testing.assert_array_equal(uniform_noise(0.0, 5), np.zeros(5))
 
 
-@pytest.mark.parametrize("seed", [-1, 1.5, "a", True])
-def test_bad_seed(seed):
-    with pytest.raises(ValueError, match="seed"):
+@pytest.mark.parametrize("seed, error", [(-1, ValueError), (1.5, TypeError), ("a", TypeError),
+                                         (True, TypeError)])
+def test_bad_seed(seed, error):
+    with pytest.raises(error, match="seed") as info:
         as_generator(seed)
+    assert not (error is TypeError and isinstance(info.value, ValueError))
 
 
 def test_bad_reference():

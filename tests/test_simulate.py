@@ -248,11 +248,18 @@ def test_summary_keys_and_units():
     ({"duration_s": 0.5}, "duration_s"), ({"fs_hz": 1.5, "f0_hz": 1.0}, "fs_hz"),
     ({"fs_hz": 10_000.5}, "whole multiple"), ({"fs_hz": 100.0}, "too low"),
     ({"derivative_cutoff_hz": 6000.0}, "derivative_cutoff_hz"), ({"seed": -3}, "seed"),
-    ({"friction": 2.0}, "friction"), ({"acceleration_ff": 1}, "acceleration_ff"),
 ])
 def test_bad_input_names_the_parameter(kw, name):
     with pytest.raises(ValueError, match=name):
         simulate(**kw)
+
+
+@pytest.mark.parametrize("kw, name", [({"friction": 2.0}, "friction"),
+                                      ({"acceleration_ff": 1}, "acceleration_ff")])
+def test_a_wrong_type_is_a_type_error_naming_the_parameter(kw, name):
+    with pytest.raises(TypeError, match=name) as info:
+        simulate(**kw)
+    assert not isinstance(info.value, ValueError)
 
 
 def test_stability_limit_is_computed_not_hard_coded():
@@ -290,7 +297,7 @@ def test_measured_ff_sign_without_noise_tracks_like_the_reference_sign():
 def test_ff_sign_is_validated():
     with pytest.raises(ValueError, match="ff_sign"):
         simulate(ff_sign="velocity")
-    with pytest.raises(ValueError, match="ff_sign"):
+    with pytest.raises(TypeError, match="ff_sign"):
         simulate_batch([0.0], ff_sign=None)
 
 

@@ -29,9 +29,9 @@ class _Interrupted(BaseException):
 
 def _message(exc: BaseException) -> str:
     """The error as one line, the library's parameter names given as the options that set them."""
-    from shaketable_lab._validate import ParameterError
+    from shaketable_lab._validate import NamedParameterError
 
-    text = exc.render(_OPTION_OF) if isinstance(exc, ParameterError) else str(exc)
+    text = exc.render(_OPTION_OF) if isinstance(exc, NamedParameterError) else str(exc)
     return " ".join(text.split()) or type(exc).__name__
 
 
@@ -106,6 +106,13 @@ def main(argv=None, out=None, err=None) -> int:
             _run(a, out, err)
             out.flush()
     except (UsageError, ValueError) as exc:
+        err.write(f"{PROG}: error: {_message(exc)}\n")
+        return 2
+    except TypeError as exc:  # the library's wrong-type errors name their parameter; others are bugs
+        from shaketable_lab._validate import NamedParameterError
+
+        if not isinstance(exc, NamedParameterError):
+            raise
         err.write(f"{PROG}: error: {_message(exc)}\n")
         return 2
     except SystemExit as exc:  # --help, --version

@@ -370,7 +370,7 @@ def _cmd_experiment(a, out, err):
     try:
         record = table.run(ff_gain=a.ff, f0_hz=f0, amplitude_m=a.amplitude, periods=a.periods,
                            repeat=a.repeat)
-    except _validate.ParameterError as exc:  # named by experiment's options, not simulate's
+    except _validate.NamedParameterError as exc:  # named by experiment's options, not simulate's
         raise UsageError(" ".join(exc.render(_EXPERIMENT_OPTION_OF).split())) from None
     write_csv_output(dest, record.columns, out)
     r, y, i = record.column("r"), record.column("y"), record.column("i")

@@ -371,13 +371,13 @@ def delay_margin_estimate(gains: PDGains = PAPER_GAINS, fs_hz: float = _FS) -> d
 
 @lru_cache(maxsize=1)
 def delay_rows(delays=(0, 1, 5, 10, 20, 40)) -> list[dict]:
-    """What N samples of computation delay do to FF*, J* and |Y_3|/|Y_1| (Coulomb 2 A, 5 cm, 1 Hz).
+    """What N samples of computation delay do to FF*, J* and ``|Y_3|/|Y_1|`` (Coulomb 2 A, 5 cm, 1 Hz).
 
     Prediction: the delayed FF switches N samples after the stage's reversal;
     if K_f A ω² < 2F_c the stage sticks for those N samples instead of
     following the reference's acceleration, which is an impulse of
     K_f A ω² N/f_s per reversal, alternating in sign: odd harmonics
-    4 K_f A ω² N f0/f_s · |P_s(jkω0)|.
+    4 K_f A ω² N f0/f_s · ``|P_s(jkω0)|``.
 
     Parameters
     ----------
@@ -425,7 +425,7 @@ def lugre_sweep(amplitudes_m=(0.001, 0.003, 0.01, 0.03), f0s_hz=(1.0, 4.0)) -> l
     """The Coulomb FF on a LuGre table (F_c = 2 A, F_s = 3 A): FF*, and what it leaves.
 
     Noise-free, ideal sensor, 6 periods.  For each point: the tuned FF*, the
-    uncompensated |Y_3|/|Y_1| (simulated, and the Coulomb formula's), the
+    uncompensated ``|Y_3|/|Y_1|`` (simulated, and the Coulomb formula's), the
     residual at FF* and the fraction of the harmonic distortion (k = 2…10)
     the tuned FF leaves.
 
@@ -481,7 +481,7 @@ def effects_rows() -> tuple:
     """One effect at a time, then all of them (5 cm, 1 Hz, 6 periods): FF*, J and the residual.
 
     Returns ``(rows, spectra)``: table rows, and per case the relative
-    harmonics |Y_k|/|Y_1| (k = 2…10) at FF*.
+    harmonics ``|Y_k|/|Y_1|`` (k = 2…10) at FF*.
     """
     q = _q()
     cases = [
@@ -558,7 +558,7 @@ def bracket_search(table: MysteryTable, *, step: float = 1.0, ff_max: float = 10
        is bracketed by the neighbours of the best point (the paper's Fig. 2,
        started at FF = 0).
     2. ``halvings`` times, halve the step and try both neighbours of the best point.
-    3. The fixed-set cost is a V in FF (each harmonic ∝ |F_c − FF|): fit
+    3. The fixed-set cost is a V in FF (each harmonic ∝ ``|F_c − FF|``): fit
        J = s|FF − c| + b to the experiments within two final steps of the best
        point; its vertex c is the estimate.
 
