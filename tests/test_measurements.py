@@ -11,6 +11,7 @@ from scipy import io as sio
 from shaketable_lab.cli import main
 from shaketable_lab.measurements import (estimate_frequency, ff_from_name, harmonic_least_squares,
                                          read_manifest, read_measurement, tune_from_records)
+from shaketable_lab.measurements import Measurement, analyze_measurement
 
 FS, F0 = 1000.0, 2.0
 
@@ -548,3 +549,38 @@ def test_steady_records_raise_no_steady_state_warning(tmp_path):
         path = _settling_record(tmp_path, f"steady{seed}", None, duration_s=12.0, seed=100 + seed)
         res = analyze_measurement(read_measurement(path), f0_hz=1.0)
         assert not [w for w in res.warnings if w["kind"] == "not_steady"], seed
+
+
+def _motion_records(seed, moving):
+    """One 10-period record at 1 kHz: a 2 cm reference and a stage that follows it (with 1 µm
+    of uniform encoder noise and a small third harmonic) or one that never moves (the noise only)."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(10_000) / 1000.0
+    r = 0.02 * np.sin(2 * np.pi * t)
+    noise = rng.uniform(-1e-6, 1e-6, t.size)
+    y = (0.98 * r + 2e-4 * np.sin(3 * 2 * np.pi * t) + noise) if moving else noise
+    return Measurement(t, {"r": r, "y": y}, 1000.0, f"seed{seed}.csv")
+
+
+def test_a_stage_that_never_moves_is_refused_and_one_that_moves_is_not():
+    """Over 100 seeds each: no record of a stage that never moves gives a number (false
+    acceptance 0/100; the issue's case passed the F-test on 9 of 300 seeds, as a 5 % test must),
+    and no record of a moving stage is refused (false refusal 0/100). The refusal rests on
+    |Y_1| < 10⁻³ |U_1|, not on the F-test: here the ratio is about 5·10⁻⁵ against 0.98."""
+    refused = accepted = 0
+    for seed in range(100):
+        with pytest.raises(ValueError, match="the stage does not move") as info:
+            analyze_measurement(_motion_records(seed, moving=False), f0_hz=1.0)
+        refused += 1
+        assert f"seed{seed}.csv" in str(info.value)
+        res = analyze_measurement(_motion_records(seed, moving=True), f0_hz=1.0)
+        accepted += 1
+        assert res.analysis.amplitude[1] == pytest.approx(0.98 * 0.02, rel=1e-3)
+    assert (refused, accepted) == (100, 100)
+
+
+def test_a_sweep_with_a_record_that_never_moves_names_it(tmp_path):
+    """A still record beside real ones must not become FF* (it made FF* = 5 A, band [5, 5])."""
+    records = [_motion_records(s, moving=True) for s in range(3)] + [_motion_records(9, False)]
+    with pytest.raises(ValueError, match="seed9.csv: the stage does not move"):
+        tune_from_records(records, [0.0, 1.0, 2.0, 5.0], f0_hz=1.0)

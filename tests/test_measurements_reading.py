@@ -234,3 +234,20 @@ def test_the_marks_are_checked_by_name():
         read_measurement(__file__, decimal=";")
     with pytest.raises(ValueError, match="thousands must be"):
         read_measurement(__file__, thousands=" ")
+
+
+@pytest.mark.parametrize("chunk", [1 << 23, 7])
+def test_a_nul_byte_inside_a_value_is_refused_naming_its_line(tmp_path, chunk):
+    """``0.00\\0 0468`` was read as 0.0 and analyze exited 0; now the file is refused at its line
+    (the scan in small chunks too, so a NUL after a chunk boundary is placed on its line)."""
+    from shaketable_lab.measurements.reading import _refuse_nul
+
+    lines = ["t,r,y"] + [f"{k / 1000:.3f},{k},{k}" for k in range(40)]
+    lines[23] = "0.022,0.00\x00 0468,22"
+    path = tmp_path / "nul.csv"
+    path.write_bytes(("\n".join(lines) + "\n").encode())
+    body_start = len(lines[0]) + 1
+    with pytest.raises(ValueError, match=r"nul.csv: line 24: a NUL byte"):
+        _refuse_nul(str(path), body_start, 2, chunk=chunk)
+    with pytest.raises(ValueError, match=r"line 24: a NUL byte"):
+        read_measurement(path, fs_hz=None)

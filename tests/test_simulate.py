@@ -486,3 +486,35 @@ def test_samples_per_period_without_f0_message():
     with pytest.raises(ValueError) as info:
         res.samples_per_period()
     assert str(info.value) == "the reference has no f0_hz, so it has no periods"
+
+
+def test_small_viscous_friction_changes_the_current_in_proportion_to_b():
+    """The viscous phase's exact solution stays exact as b -> 0 (issue: tau = K_f/b cancelled).
+
+    The current's change from the Coulomb run is linear in b: max|Δi|/b = 0.855 A per A·s/m
+    from b = 1e-9 to 0.1 (measured; the old closed form gave 2.3 A at b = 1e-5 and 36 A at
+    5e-6). Below that the difference reaches the round-off floor of the loop (K_D·f_s ≈ 7.5e5
+    A/m times the position's last bits, ~1e-11 A), which b = 1e-12 must not exceed tenfold.
+    """
+    base = simulate(friction=Coulomb(2.0), periods=2)
+    ref = simulate(friction=Viscous(2.0, 1e-3), periods=2)
+    slope = np.max(np.abs(ref.i - base.i)) / 1e-3
+    assert 0.5 < slope < 1.5  # about v·(loop gain) for a 0.63 m/s peak velocity
+    for b in (1e-9, 1e-7, 3e-6, 5e-6, 1e-5, 1e-1):
+        run = simulate(friction=Viscous(2.0, b), periods=2)
+        np.testing.assert_allclose(np.max(np.abs(run.i - base.i)) / b, slope, rtol=0.01,
+                                   err_msg=f"b = {b}")
+    tiny = simulate(friction=Viscous(2.0, 1e-12), periods=2)
+    assert np.max(np.abs(tiny.i - base.i)) < 1e-10
+
+
+@pytest.mark.parametrize("visc", [1e-9, 1e-3, 30.0, 1e3])
+def test_viscous_runs_match_an_independent_solution_from_tiny_to_stiff_b(visc):
+    """b from 1e-9 to 1e3 A·s/m (a time constant K_f/b of 53 s down to 53 µs, a tenth of a sample)
+    against reference_solver.sampled_loop (DOP853 at rtol 1e-11, no shared code), to 1e-12 m."""
+    fs = 2000.0
+    run = simulate(friction=Viscous(1.0, visc), fs_hz=fs, periods=1, ff_gain=0.5)
+    g = PAPER_GAINS
+    x_ref, _, _ = sampled_loop(run.t.size, fs=fs, F_c=1.0, F_s=1.0, v_s=1.0, b=visc, FF=0.5,
+                               f0=1.0, A=0.1, K_f=g.K_f, K_P=g.K_P, K_D=g.K_D)
+    assert np.max(np.abs(run.x - x_ref)) < 1e-12

@@ -281,8 +281,9 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
     ------
     ValueError
         For a missing column, too short a record, K beyond Nyquist, a bad
-        option, a constant input, or an output without a fundamental (the
-        stage does not move: :func:`~shaketable_lab.hosidf.check_fundamental`).
+        option, a constant input, or a stage that does not move: an output without a
+        fundamental (:func:`~shaketable_lab.hosidf.check_fundamental`) or one whose fundamental
+        is below ``MIN_MOTION_RATIO`` (10⁻³) of the input's (a position over a position).
     TypeError
         For a ``measurement`` or ``method`` of the wrong type.
     """
@@ -427,10 +428,13 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
         estimator, used = "least-squares", int(edges[-1] - edges[0])
     check_fundamental(analysis, name=f"{m.path}: the output column {out_name!r}")
     u1, y1 = float(np.abs(analysis.U[1])), float(analysis.amplitude[1])
-    if y1 < MIN_MOTION_RATIO * u1:
-        warn("no_motion", f"the output {out_name!r} has a fundamental of {y1:.3g}, "
-             f"{100 * y1 / u1:.3g} % of the input's {u1:.3g}: if both are positions, the stage "
-             "hardly moves (friction beyond the drive?) and the harmonics mean little")
+    if y1 < MIN_MOTION_RATIO * u1:  # a stage that does not move: no number to report
+        raise ValueError(
+            f"{m.path}: the stage does not move: the output {out_name!r} has a fundamental of "
+            f"{y1:.3g}, {100 * y1 / u1:.3g} % of the input {in_name!r}'s {u1:.3g} (below "
+            f"{100 * MIN_MOTION_RATIO:g} %), so no HOSIDF or cost would mean anything (friction "
+            "beyond the drive, or the output column is not the table's position in the input's "
+            "unit: then give a units row or --input-scale / --output-scale)")
     steady, how_far, extra = steady_state(analysis.output_periods, y1)
     if not steady:
         where = (f"skip {skip_periods + extra} periods (--skip-periods {skip_periods + extra}), "

@@ -301,6 +301,7 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
     decimal, thousands = nf.decimal, nf.thousands
     desc = {",": "','", ";": "';'", "\t": "tab", None: "whitespace"}[sep]
     fmt = f"text ({desc}{', ' + nf.describe() if nf.describe() else ''})"
+    _refuse_nul(path, body_start, data_first_no)
     fast = None
     if sep is not None and decimal == "." and thousands is None and encoding == "utf-8":
         fast = _read_pyarrow(path, body_start, sep, len(names), j_time,
@@ -377,6 +378,28 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
         frame.drop(columns=n, inplace=True)  # free each column once it is copied
     del frame
     return _text_result(fmt, names, j_time, others, t_values, data, units, line_of, notes)
+
+
+def _refuse_nul(path, body_start: int, first_line: int, chunk: int = 1 << 23) -> None:
+    """Refuse a NUL byte anywhere in a text body, naming its line (the parsers stop a number at it).
+
+    A logger killed mid-write or a disk error leaves NULs inside a value (``0.00\\0 0468``);
+    pandas and pyarrow read such a value as the digits before the NUL, a confident wrong number.
+    One pass of ``bytes.find`` over the body in chunks of ``chunk`` bytes (about 0.1 ms per MB).
+    """
+    newlines = 0
+    with open(path, "rb") as fh:
+        fh.seek(body_start)
+        while True:
+            block = fh.read(chunk)
+            if not block:
+                return
+            at = block.find(b"\x00")
+            if at >= 0:
+                line = first_line + newlines + block.count(b"\n", 0, at)
+                raise ValueError(f"{path}: line {line}: a NUL byte inside the data (a truncated or "
+                                 "damaged export): repair or re-export the file")
+            newlines += block.count(b"\n")
 
 
 def _text_result(fmt, names, j_time, others, t_values, data, units, line_of, notes):

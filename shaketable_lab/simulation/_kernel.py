@@ -88,8 +88,53 @@ def _sliding_direction(stuck, cur, v, F_s):
 
 
 @_jit(SOURCES, inline="always")
+def _phi12_exact(y):
+    """(1-e^-y)/y and (y-1+e^-y)/y^2 for y >= 0 to round-off: their series below 0.1, expm1 above.
+
+    The two functions of the viscous phase's exact solution; both stay finite and exact as
+    y -> 0 (the Coulomb limit b = 0 is y = 0: 1 and 1/2).
+    """
+    if y < 0.1:  # series to y^9: the truncation is below 0.1^10/11! ~ 3e-18 of the value
+        p1 = 0.0
+        p2 = 0.0
+        term1 = 1.0 / 3628800.0  # 1/10!
+        term2 = 1.0 / 39916800.0  # 1/11!
+        for k in range(9, -1, -1):  # Horner in -y
+            p1 = p1 * (-y) + term1
+            p2 = p2 * (-y) + term2
+            term1 *= k + 1.0
+            term2 *= k + 2.0
+        return p1, p2
+    p1 = -math.expm1(-y) / y
+    return p1, (1.0 - p1) / y
+
+
+@_jit(SOURCES, inline="always")
+def _time_to_rest(v, a0, lam):
+    """Time for K_f v' = K_f a0 - b v (lam = b/K_f) to bring v to zero: log1p(w)/lam, w = -lam v/a0.
+
+    Written as (-v/a0) log1p(w)/w so that it stays exact as lam -> 0 (the Coulomb time -v/a0).
+    """
+    t0 = -v / a0
+    w = lam * t0
+    if w < 1e-4:  # log1p(w)/w by its series: the closed form loses digits to cancellation here
+        return t0 * (1.0 - w * (0.5 - w * (1.0 / 3.0 - w * 0.25)))
+    return t0 * math.log1p(w) / w
+
+
+@_jit(SOURCES, inline="always")
 def _advance_exact(x, v, stuck, cur, h, inv_K_f, K_f, F_c, F_s, b):
-    """Advance one hold interval of length h exactly (Coulomb/viscous); return (x, v, stuck)."""
+    """Advance one hold interval of length h exactly (Coulomb/viscous); return (x, v, stuck).
+
+    While sliding in direction s, K_f v' = i - s F_c - b v is linear with constant input, so
+    each phase has a closed-form solution: with a0 = (i - s F_c)/K_f, lam = b/K_f, y = lam t,
+    v(t) = v e^-y + a0 t phi1(y) and x(t) = x + v t phi1(y) + a0 t^2 phi2(y)
+    (:func:`_phi12_exact`), exact for every b >= 0 and equal to the constant-acceleration
+    formulas at b = 0.  This solves the friction law's equation of motion; it does not evaluate
+    the law, which is why it is written here and not taken from ``friction/laws.py`` (the
+    Stribeck and LuGre steps, which have no closed form, call the law itself).
+    """
+    lam = b * inv_K_f
     rem = h
     for _ in range(64):  # a hold interval holds at most a few phases
         if rem <= 0.0:
@@ -98,34 +143,20 @@ def _advance_exact(x, v, stuck, cur, h, inv_K_f, K_f, F_c, F_s, b):
         if stays:
             return x, 0.0, True
         stuck = False
-        if b == 0.0:
-            a = (cur - s * F_c) * inv_K_f
-            if s * a < 0.0:
-                tz = -v / a
-                if tz <= rem:
-                    x += v * tz + 0.5 * a * tz * tz
-                    v = 0.0
-                    rem -= tz
-                    stuck = True
-                    continue
-            x += v * rem + 0.5 * a * rem * rem
-            v += a * rem
-            rem = 0.0
-        else:
-            tau = K_f / b
-            v_inf = (cur - s * F_c) / b
-            if s * v_inf < 0.0:
-                tz = tau * math.log(1.0 - v / v_inf)
-                if tz <= rem:
-                    x += v_inf * tz + (v - v_inf) * tau * (1.0 - math.exp(-tz / tau))
-                    v = 0.0
-                    rem -= tz
-                    stuck = True
-                    continue
-            decay = math.exp(-rem / tau)
-            x += v_inf * rem + (v - v_inf) * tau * (1.0 - decay)
-            v = v_inf + (v - v_inf) * decay
-            rem = 0.0
+        a0 = (cur - s * F_c) * inv_K_f
+        if s * a0 < 0.0:  # decelerating: the stage may come to rest inside the interval
+            tz = _time_to_rest(v, a0, lam)
+            if tz <= rem:
+                p1, p2 = _phi12_exact(lam * tz)
+                x += v * tz * p1 + a0 * tz * tz * p2
+                v = 0.0
+                rem -= tz
+                stuck = True
+                continue
+        p1, p2 = _phi12_exact(lam * rem)
+        x += v * rem * p1 + a0 * rem * rem * p2
+        v = v * math.exp(-lam * rem) + a0 * rem * p1
+        rem = 0.0
     return x, v, stuck
 
 
