@@ -148,3 +148,42 @@ def test_replay_options_are_validated(command):
         replay(command, ilc_iterations=51)
     with pytest.raises(ValueError, match="reference"):
         replay(command, reference=None)
+
+
+def _replay_cli(*argv):
+    import io
+
+    from shaketable_lab.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    code = main(["replay", "--record", "elcentro", *argv], out=out, err=err)
+    return code, out.getvalue(), err.getvalue()
+
+
+def test_a_replay_whose_stage_leaves_the_stroke_is_refused():
+    """The command fits the ±76.2 mm stroke, but the loop's error carries the stage beyond it
+    (reported as a success before: |x| 78.2 mm in 237 samples); refused with both numbers."""
+    code, out, err = _replay_cli("--table", "stii", "--scale", "0.52", "--encoder-counts", "1")
+    assert code == 2 and out == ""
+    assert "leaves the stroke" in err and "beyond ±76.2 mm" in err and len(err.splitlines()) == 1
+
+
+def test_a_replay_reports_the_stage_peak_and_the_current_limit_it_hit():
+    code, out, err = _replay_cli("--fit-stroke", "--current-limit", "3", "--json")
+    import json
+
+    d = json.loads(out)
+    assert code == 0 and 0 < d["peak_position_m"] <= DEFAULT_STROKE_M
+    clipped = d["current_clipped_fraction"]
+    assert 0 < clipped < 0.05  # the kernel's count; the warning quotes it in per cent
+    assert f"{100 * clipped:.3g} % of the samples" in err
+    code, out, err = _replay_cli("--fit-stroke")
+    assert code == 0 and "stage peak" in out and "(stroke ±76.2 mm)" in out and err == ""
+
+
+def test_the_clipped_fraction_is_the_share_of_samples_at_the_limit():
+    command = table_command(el_centro_1940(), fit_stroke=True)
+    res = replay(command, current_limit_a=3.0)
+    at_limit = float(np.mean(np.abs(res.i_a) >= 3.0 * (1 - 1e-12)))
+    assert res.current_clipped_fraction == pytest.approx(at_limit, abs=1.0 / res.i_a.size)
+    assert res.current_clipped_fraction > 0 and res.metrics()["peak_current_a"] == pytest.approx(3.0)

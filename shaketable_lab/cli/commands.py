@@ -322,6 +322,10 @@ def _cmd_replay(a, out, err):
                                                                   a.ilc_iterations),
                  damping=a.damping, **kw)
     m = res.metrics()
+    if m["current_clipped_fraction"] > 0:
+        err.write(f"{PROG}: warning: the current limit clipped the current in "
+                  f"{100 * m['current_clipped_fraction']:.3g} % of the samples: the table did "
+                  "not get the current the controller asked for\n")
     lo, hi = res.ratio_range()
     result = {"record": motion.name, **command.summary(), **{k: v for k, v in m.items()},
               "controller": res.controller, "ilc_rms_error_m": list(res.ilc_rms_error_m),
@@ -344,6 +348,9 @@ def _cmd_replay(a, out, err):
     out.write(f"{res.controller}: displacement error RMS {m['rms_error_m']:.4g} m, peak "
               f"{m['peak_error_m']:.4g} m; acceleration error RMS {m['rms_acceleration_error_g']:.4g} g\n")
     out.write(f"achieved/target PSA (ζ = {a.damping:g}) over 0.1–2 s: {lo:.4g} … {hi:.4g}\n")
+    stroke = f" (stroke ±{1e3 * res.stroke_m:.4g} mm)" if res.stroke_m is not None else ""
+    out.write(f"stage peak {1e3 * m['peak_position_m']:.4g} mm{stroke}, current peak "
+              f"{m['peak_current_a']:.4g} A\n")
     if res.ilc_rms_error_m:
         out.write("ILC RMS error per run (m): "
                   + ", ".join(f"{v:.3g}" for v in res.ilc_rms_error_m) + "\n")

@@ -11,7 +11,7 @@ for comparison.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -114,6 +114,9 @@ class TableCommand:
     target : GroundMotion
         The scaled (and time-scaled) record itself, in g, at its own step: the
         spectrum target, before baseline correction.
+    limits : CommandLimits
+        The limits the command was checked against (the replay checks the achieved
+        motion against the same stroke).
     """
 
     t_s: np.ndarray
@@ -126,6 +129,7 @@ class TableCommand:
     highpass_hz: float
     pad_s: float
     target: GroundMotion = field(repr=False)
+    limits: CommandLimits = field(default_factory=CommandLimits, repr=False)
 
     @property
     def peak_displacement_m(self) -> float:
@@ -311,6 +315,7 @@ def table_command(motion: GroundMotion, *, fs_hz: float = 10_000.0, scale: float
         raise ValueError("the record has no content above highpass_hz: the table would not move")
     if fit_stroke:
         stroke = lim.stroke_m if lim.stroke_m is not None else DEFAULT_STROKE_M
+        lim = replace(lim, stroke_m=stroke)  # the command keeps the stroke it was fitted to
         scale = stroke_fraction * stroke / peak_unit
         # every quantity is linear in the scale: scale down further where another limit binds
         # (the same margin); the current needs K_f |a| + F_s, so only its K_f |a| part scales
@@ -344,7 +349,8 @@ def table_command(motion: GroundMotion, *, fs_hz: float = 10_000.0, scale: float
     target = GroundMotion(motion.acceleration_g * scale / time_scale**2, dt,
                           f"{motion.name} × {scale:.4g}" + (f", time × {time_scale:g}"
                                                             if time_scale != 1.0 else ""))
-    cmd = TableCommand(t, d, v, a, fs_hz, float(scale), time_scale, highpass_hz, pad_s, target)
+    cmd = TableCommand(t, d, v, a, fs_hz, float(scale), time_scale, highpass_hz, pad_s, target,
+                       lim)
     checks = (("displacement", cmd.peak_displacement_m, lim.stroke_m, "m", "the stroke"),
               ("velocity", cmd.peak_velocity_m_s, lim.velocity_m_s, "m/s", "the velocity limit"),
               ("acceleration", float(np.max(np.abs(a))), lim.acceleration_m_s2, "m/s²",

@@ -92,6 +92,13 @@ class ReplayResult:
         RMS displacement error of each ILC run (empty without ILC).
     target_spectrum, achieved_spectrum : ResponseSpectrum
         PSA of the target record and of the achieved acceleration (g).
+    target_acceleration_m_s2 : numpy.ndarray
+        The command's own acceleration, m/s² (from the same spectrum as its displacement).
+    current_clipped_fraction : float
+        Fraction of the samples (0…1) at which the current limit clipped the last run's
+        current (0 without a limit).
+    stroke_m : float or None
+        The stroke the achieved motion was checked against, m (None: no stroke given).
     """
 
     controller: str
@@ -105,6 +112,9 @@ class ReplayResult:
     ilc_rms_error_m: tuple[float, ...]
     target_spectrum: ResponseSpectrum = field(repr=False)
     achieved_spectrum: ResponseSpectrum = field(repr=False)
+    target_acceleration_m_s2: np.ndarray = field(default=None, repr=False)
+    current_clipped_fraction: float = 0.0
+    stroke_m: float | None = None
 
     @property
     def spectrum_ratio(self) -> np.ndarray:
@@ -127,19 +137,19 @@ class ReplayResult:
         return float(r.min()), float(r.max())
 
     def metrics(self) -> dict:
-        """Errors of the replay: displacement (RMS, peak, m), acceleration (RMS, m/s² and g)."""
+        """Errors of the replay (displacement RMS and peak, m; acceleration RMS, g), the peaks
+        reached (stage position, m; acceleration, g; current, A) and the current limit's share."""
         err = self.target_m - self.x_m
-        # the command's own acceleration, from the same spline as the drive: r'' at each sample
+        target_acc = (self.target_acceleration_m_s2 if self.target_acceleration_m_s2 is not None
+                      else np.gradient(np.gradient(self.target_m, self.t_s), self.t_s))
         return {"rms_error_m": float(np.sqrt(np.mean(err**2))),
                 "peak_error_m": float(np.max(np.abs(err))),
                 "rms_acceleration_error_g": float(np.sqrt(np.mean(
-                    (self._target_acc - self.acceleration_m_s2) ** 2)) / G),
+                    (target_acc - self.acceleration_m_s2) ** 2)) / G),
                 "peak_acceleration_g": float(np.max(np.abs(self.acceleration_m_s2)) / G),
-                "peak_current_a": float(np.max(np.abs(self.i_a)))}
-
-    @property
-    def _target_acc(self) -> np.ndarray:
-        return np.gradient(np.gradient(self.target_m, self.t_s), self.t_s)
+                "peak_current_a": float(np.max(np.abs(self.i_a))),
+                "peak_position_m": float(np.max(np.abs(self.x_m))),
+                "current_clipped_fraction": float(self.current_clipped_fraction)}
 
     def summary(self) -> dict:
         """Metrics, spectrum ratio range and ILC history as plain numbers."""
@@ -220,6 +230,16 @@ def replay(command: TableCommand, *, ff_gain: float = 0.0, acceleration_ff: bool
         res = run(drive)
     if ilc_iterations:
         history.append(float(np.sqrt(np.mean((command.displacement_m - res.x) ** 2))))
+    stroke = command.limits.stroke_m
+    if stroke is not None:
+        beyond = np.abs(res.x) > stroke
+        if beyond.any():
+            raise ValueError(
+                f"the achieved motion leaves the stroke: the stage reaches "
+                f"{1e3 * float(np.max(np.abs(res.x))):.4g} mm, beyond ±{1e3 * stroke:.4g} mm, in "
+                f"{int(beyond.sum())} samples (from t = {float(command.t_s[np.argmax(beyond)]):.4g} "
+                "s): the command fits, but the loop's error does not leave room; lower the scale "
+                "or fit the command to a smaller share of the stroke")
     K_f = res.settings.plant.K_f
     acc = (res.i - res.friction_force) / K_f
     achieved = response_spectrum(acc / G, 1.0 / command.fs_hz, target_spectrum.periods_s, damping)
@@ -233,7 +253,8 @@ def replay(command: TableCommand, *, ff_gain: float = 0.0, acceleration_ff: bool
             parts.append(f"ILC × {ilc_iterations}")
         controller = " + ".join(parts)
     return ReplayResult(controller, command.t_s, command.displacement_m, res.x, res.y, res.i, acc,
-                        drive, tuple(history), target_spectrum, achieved)
+                        drive, tuple(history), target_spectrum, achieved,
+                        command.acceleration_m_s2, float(res.current_clipped_fraction), stroke)
 
 
 def compare_controllers(command: TableCommand, *, ff_gain: float = 2.0, ilc_iterations: int = 6,
