@@ -98,3 +98,16 @@ def test_ground_motion_validation():
         kanai_tajimi(duration_s=1e6, dt_s=1e-3)
     with pytest.raises(ValueError, match="factor"):
         el_centro_1940().scaled(0.0)
+
+
+def test_complex_samples_are_a_type_error_not_a_silent_real_part():
+    """Complex arrays lost their imaginary part silently (GroundMotion, response_spectrum)."""
+    from shaketable_lab.earthquakes import GroundMotion, response_spectrum
+
+    a = np.sin(np.linspace(0.0, 20.0, 200)) * (1 + 0.5j)
+    with pytest.raises(TypeError, match="acceleration_g must be an array of real numbers"):
+        GroundMotion(a, 0.01)
+    with pytest.raises(TypeError, match="acceleration must be an array of real numbers"):
+        response_spectrum(a, 0.01, [0.5, 1.0])
+    with pytest.raises(TypeError, match="periods_s must be an array of real numbers"):
+        response_spectrum(a.real, 0.01, [0.5 + 1j])

@@ -290,3 +290,15 @@ def test_noise_only_analysis_adds_the_noise_to_the_fundamental():
     np.testing.assert_allclose(got.output_periods, ref.output_periods, rtol=0, atol=1e-15)
     # the noise enters with a + sign: y - u is the noise drawn, not its negative
     np.testing.assert_allclose(got.Y - ref.Y, 0.0, atol=1e-15)
+
+
+def test_harmonics_whose_input_power_leaves_float64_are_refused():
+    """H_k = Y_k/U_1^k with |U_1| = 0.1 and K = 320 printed inf; refused naming the largest K."""
+    t = np.arange(100_000) / 1e4
+    u = 0.1 * np.sin(2 * np.pi * t)
+    y = u + 1e-4 * np.sin(6 * np.pi * t)
+    ok = analyze_harmonics(u, y, fs_hz=1e4, f0_hz=1.0, harmonics=300)
+    assert np.all(np.isfinite(ok.H))
+    with pytest.raises(ValueError, match=r"harmonics = 320: .*at most harmonics = 300") as info:
+        analyze_harmonics(u, y, fs_hz=1e4, f0_hz=1.0, harmonics=320)
+    assert info.value.parameters == ("harmonics",)

@@ -251,3 +251,14 @@ def test_a_nul_byte_inside_a_value_is_refused_naming_its_line(tmp_path, chunk):
         _refuse_nul(str(path), body_start, 2, chunk=chunk)
     with pytest.raises(ValueError, match=r"line 24: a NUL byte"):
         read_measurement(path, fs_hz=None)
+
+
+@pytest.mark.parametrize("drop", ["xyz", b"xy", 3])
+def test_drop_takes_a_list_of_names_not_a_string(tmp_path, drop):
+    """``drop="xyz"`` dropped the columns x and y (a string read as a sequence of names)."""
+    path = tmp_path / "m.csv"
+    path.write_text("t,x,y,z\n" + "".join(f"{k / 1000},{k},{k},{k}\n" for k in range(50)))
+    with pytest.raises(TypeError, match="drop must be a list of column names") as info:
+        read_measurement(path, drop=drop)
+    assert not isinstance(info.value, ValueError)
+    assert list(read_measurement(path, drop=["x"]).columns) == ["y", "z"]

@@ -55,7 +55,7 @@ class GroundMotion:
     name: str = "ground motion"
 
     def __post_init__(self):
-        a = np.array(self.acceleration_g, dtype=float)
+        a = np.array(_validate.real_array("acceleration_g", self.acceleration_g, finite=False))
         if a.ndim != 1 or a.size < 4:
             raise ValueError(f"acceleration_g must be 1-D with at least 4 values, got shape {a.shape}")
         if not np.all(np.isfinite(a)):

@@ -10,6 +10,7 @@ HOSIDFs :math:`H_k = Y(k\\omega_0)/U(\\omega_0)^k`;
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass
 from functools import cached_property
@@ -85,6 +86,20 @@ class HarmonicAnalysis:
     floor_ratio: float
     input_periods: np.ndarray
     output_periods: np.ndarray
+
+    def __post_init__(self):
+        # H_k divides by U_1^k: refuse a K whose power leaves float64's range (it printed inf)
+        u1 = np.abs(self.input_periods.mean(axis=-2)[..., 1])
+        K = int(np.max(self.k))
+        with np.errstate(divide="ignore"):
+            log_power = K * np.log10(u1[u1 > 0]) if np.any(u1 > 0) else np.zeros(1)
+        if log_power.size and (np.min(log_power) < -_POWER_LIMIT or np.max(log_power) > _POWER_LIMIT):
+            worst = float(u1[u1 > 0].min() if np.min(log_power) < -_POWER_LIMIT else u1.max())
+            k_max = int(_POWER_LIMIT / abs(math.log10(worst))) if worst != 1.0 else K
+            raise _validate.ParameterError(
+                f"{{0}} = {K}: H_k = Y_k/U_1^k needs |U_1|^{K} = {worst:.3g}^{K}, beyond "
+                f"float64's range (10^±{_POWER_LIMIT}); at most {{0}} = {k_max} for this input "
+                "(or give the input in a unit where its fundamental is nearer 1)", "harmonics")
 
     @cached_property
     def U(self) -> np.ndarray:
@@ -236,6 +251,9 @@ def check_fundamental(analysis: HarmonicAnalysis, *, name: str = "the output y",
             f"reference's |U_1| = {u1:.3g} (below {100 * reference_ratio:g} %); friction "
             "exceeds the drive, and no HOSIDF or cost would mean anything")
 
+
+_POWER_LIMIT = 300
+"""|log10 |U_1|^K| beyond which H_k = Y_k/U_1^k is refused (float64 reaches about 10^±308)."""
 
 _LARGEST_VALUE = 1e150
 """Largest magnitude of a record's samples: squares of the bins must stay in float64's range."""

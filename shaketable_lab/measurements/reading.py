@@ -82,6 +82,11 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
         raise ValueError(f"decimal must be '.' or ',' (or None: from the file), got {decimal!r}")
     if thousands not in ("auto", None, ".", ","):
         raise ValueError(f"thousands must be 'auto', None, '.' or ',', got {thousands!r}")
+    if isinstance(drop, (str, bytes)) or not hasattr(drop, "__iter__"):
+        raise _validate.ParameterTypeError(
+            f"{{0}} must be a list of column names, got {type(drop).__name__} "
+            f"{_validate.show(drop)} (a single name: drop=[{_validate.literal(repr(drop))}])",
+            "drop")
     drop = set(drop)
     if path.lower().endswith(".mat"):
         fmt, names, t_raw, data, units, line_of, t_unit, notes = _read_mat(path, time, fs_hz)
