@@ -584,3 +584,10 @@ def test_a_sweep_with_a_record_that_never_moves_names_it(tmp_path):
     records = [_motion_records(s, moving=True) for s in range(3)] + [_motion_records(9, False)]
     with pytest.raises(ValueError, match="seed9.csv: the stage does not move"):
         tune_from_records(records, [0.0, 1.0, 2.0, 5.0], f0_hz=1.0)
+
+
+def test_a_sweep_whose_cost_does_not_depend_on_ff_says_so():
+    """Four identical records at FF 0–3 gave "FF* = 0 A, next FF to try: 0.5"."""
+    same = _motion_records(4, moving=True)
+    with pytest.raises(ValueError, match="the cost is the same at every FF"):
+        tune_from_records([same] * 4, [0.0, 1.0, 2.0, 3.0], f0_hz=1.0)

@@ -143,3 +143,16 @@ def test_a_stage_that_never_moves_is_refused_before_refining(monkeypatch):
     with pytest.raises(ValueError, match="does not move at any FF"):
         tune_feedforward(friction=Coulomb(1e6), ff_max=6.0, coarse_points=5, periods=3)
     assert sizes == [5]  # the coarse batch only
+
+
+def test_tuning_refuses_when_the_noise_hides_every_harmonic():
+    """tune --noise 1 gave FF* = 15 A, the middle of a range over which J = 0 everywhere."""
+    from shaketable_lab.cli import main
+
+    with pytest.raises(ValueError, match=r"any FF from 0 to 15 A \(J = 0 there\), so FF\* cannot be chosen: the noise hides"):
+        tune_feedforward(noise_m=1.0, seed=1, periods=4, coarse_points=5, refine_levels=0)
+    import io
+
+    err = io.StringIO()
+    assert main(["tune", "--noise", "1", "--periods", "4"], out=io.StringIO(), err=err) == 2
+    assert "(lower --noise, or analyse more --periods)" in err.getvalue()

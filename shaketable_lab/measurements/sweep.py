@@ -193,6 +193,12 @@ def tune_from_records(records, ff_values, *, f0_hz: float, input: str = "r", out
     runs.sort(key=lambda r: r.ff)
     ff = np.array([r.ff for r in runs])
     cost = np.array([r.cost for r in runs])
+    if np.all(cost == cost[0]):
+        raise ValueError(
+            f"the cost is the same at every FF (J = {cost[0]:.6g} at {len(runs)} gains from "
+            f"{ff[0]:g} to {ff[-1]:g} A): the records do not tell the gains apart (the same "
+            "record under several names, or noise hiding every harmonic), so no FF* can be "
+            "chosen")
     band = zero_cost_band(ff, cost) if cost.min() == 0.0 else None
     if band is not None:
         ff_opt = 0.5 * (band[0] + band[1])

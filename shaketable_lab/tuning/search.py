@@ -402,6 +402,17 @@ def tune_feedforward(*, ff_min: float = 0.0, ff_max: float = 30.0, coarse_points
             f"the stage does not move at any FF in [{ff_min:g}, {ff_max:g}] A: the output has "
             "no fundamental above the noise floor (friction exceeds the drive), so no FF* can "
             "be chosen; lower the friction or raise ff_max")
+    grid, coarse = table.grid_and_cost()
+    step = (ff_max - ff_min) / max(coarse_points - 1, 1)
+    hidden = coarse[0] == 0.0 and grid[0] == 0.0  # no harmonic significant without compensation
+    zero = np.flatnonzero(np.isfinite(coarse) & (coarse > 0.0))
+    if hidden and (zero.size == 0 or grid[zero[0]] - grid[0] > step * (1 + 1e-9)):
+        # J = 0 from FF = 0 over more than one grid step: nothing tells the gains apart there
+        reach = f"any FF in [{ff_min:g}, {ff_max:g}] A" if zero.size == 0 else \
+            f"any FF from 0 to {grid[zero[0] - 1]:g} A (J = 0 there)"
+        raise _validate.ParameterError(
+            f"no harmonic is significant at {reach}, so FF* cannot be chosen: the noise hides "
+            "the friction's harmonics (lower {0}, or analyse more {1})", "noise_m", "periods")
     for _ in range(refine_levels):
         table.evaluate(refinement_points(*table.grid_and_cost(), refine_points))
     ff_opt, band = choose_optimum(*table.grid_and_cost())
