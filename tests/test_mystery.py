@@ -7,8 +7,8 @@ from shaketable_lab import simulate
 from shaketable_lab.io import read_record
 from shaketable_lab.model.plant import PlantParameters
 from shaketable_lab.model.tables import SHAKE_TABLE_II
-from shaketable_lab.simulation.mystery import (COULOMB_RANGE_A, MASS_FACTOR_RANGE,
-                                               NOISE_RANGE_COUNTS, MysteryTable)
+from shaketable_lab.model.control_design import design_pd
+from shaketable_lab.simulation.mystery import MysteryTable
 
 
 def test_same_seed_same_table_and_records_and_different_seeds_differ():
@@ -23,16 +23,28 @@ def test_same_seed_same_table_and_records_and_different_seeds_differ():
     np.testing.assert_array_equal(again.column("r"), ra.column("r"))
 
 
-def test_hidden_parameters_lie_in_their_ranges():
+def test_hidden_parameters_lie_in_their_documented_ranges_and_fill_them():
+    """The ranges the module's docstring states (written out here, not read from its constants:
+    a changed constant must fail): mass 15 kg × [0.9, 1.1], F_c in [1, 3] A, F_s/F_c in
+    [1.2, 1.8], σ2 in [0.2, 1.0] A·s/m, noise in [0.5, 2] counts; over 200 seeds each draw
+    also reaches both ends of its range (to 15 % of its width: a uniform draw misses that with
+    probability 2 · 0.85^200 ≈ 1e-14)."""
     enc = SHAKE_TABLE_II.encoder_resolution_m
-    for seed in range(20):
+    spec = {"mass": (13.5, 16.5), "F_c": (1.0, 3.0), "ratio": (1.2, 1.8),
+            "viscous": (0.2, 1.0), "noise": (0.5, 2.0)}
+    drawn = {k: [] for k in spec}
+    for seed in range(200):
         p = MysteryTable(seed).reveal()
-        assert MASS_FACTOR_RANGE[0] * 15 <= p.total_mass_kg <= MASS_FACTOR_RANGE[1] * 15
-        assert COULOMB_RANGE_A[0] <= p.friction.coulomb_a <= COULOMB_RANGE_A[1]
-        assert p.friction.static_a > p.friction.coulomb_a
-        assert NOISE_RANGE_COUNTS[0] * enc <= p.noise_m <= NOISE_RANGE_COUNTS[1] * enc
+        drawn["mass"].append(p.total_mass_kg)
+        drawn["F_c"].append(p.friction.coulomb_a)
+        drawn["ratio"].append(p.friction.static_a / p.friction.coulomb_a)
+        drawn["viscous"].append(p.friction.viscous_a_s_per_m)
+        drawn["noise"].append(p.noise_m / enc)
         assert p.current_limit_a == 15.0 and p.encoder_resolution_m == enc
-    assert len({MysteryTable(s).reveal().friction.coulomb_a for s in range(20)}) == 20
+    for name, (lo, hi) in spec.items():
+        v = np.array(drawn[name])
+        assert lo <= v.min() and v.max() <= hi, name
+        assert v.min() < lo + 0.15 * (hi - lo) and v.max() > hi - 0.15 * (hi - lo), name
 
 
 def test_record_holds_only_what_a_real_table_exports():
@@ -52,9 +64,11 @@ def test_reveal_is_the_truth_behind_the_record():
     rec = table.run(ff_gain=1.0, periods=2, repeat=2)
     plant = PlantParameters(total_mass_kg=p.total_mass_kg)
     assert plant.K_f == pytest.approx(p.K_f)
+    nominal = design_pd(plant=SHAKE_TABLE_II.plant)  # a lab designs its PD on the datasheet
+    assert table.gains == nominal and design_pd(plant=plant) != nominal
     same = simulate(ff_gain=1.0, friction=p.friction, periods=2, noise_m=p.noise_m,
                     seed=np.random.default_rng([5, 2]), table="stii", plant=plant,
-                    gains=table.gains, amplitude_m=0.05)
+                    gains=nominal, amplitude_m=0.05)
     np.testing.assert_array_equal(rec.column("y"), same.y)
     np.testing.assert_array_equal(rec.column("i"), same.i)
 
