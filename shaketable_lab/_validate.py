@@ -209,11 +209,15 @@ def at_most(name: str, value: float, limit: float, unit: str = "", why: str = ""
     return value
 
 
-def whole_number(name: str, value, minimum: int = 0) -> int:
+def whole_number(name: str, value, minimum: int = 0, maximum: int | None = None) -> int:
     """Return ``value`` as an int, or raise if it is not a whole number >= ``minimum``.
 
-    An integral float (``3.0``) is accepted; a string (``"3"``) is a type error.
+    An integral float (``3.0``) is accepted; a string (``"3"``) is a type error.  Counts
+    (``maximum`` None) stay below 2**63, where every later float conversion is exact enough
+    and no estimate overflows (a 400-digit ``periods`` raised OverflowError); a seed passes
+    ``maximum`` of its own.
     """
+    maximum = _MAX_COUNT if maximum is None else maximum
     if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
         raise _type_error(name, f"a whole number >= {minimum}", value)
     if isinstance(value, (Integral, np.integer)):
@@ -227,7 +231,13 @@ def whole_number(name: str, value, minimum: int = 0) -> int:
     if as_int < minimum:
         raise ParameterError(f"{{0}} must be a whole number >= {minimum}, got {show(as_int)}",
                              name)
+    if as_int > maximum:
+        raise ParameterError(f"{{0}} must be at most {maximum:.3g}, got {show(as_int)}", name)
     return as_int
+
+
+_MAX_COUNT = 2**63 - 1
+"""Largest count :func:`whole_number` takes by default (numpy's int64)."""
 
 
 def in_open_interval(name: str, value, low: float, high: float) -> float:

@@ -172,7 +172,8 @@ def check_input_file(path, kind: str = "a file") -> str:
     ------
     ValueError
         ``"<path>: is a folder, not a CSV file"`` (a device, a FIFO, a link to
-        nothing: see :func:`describe_path`) or ``"<path>: no such file"``.
+        nothing: see :func:`describe_path`), ``"<path>: no such file"`` or
+        ``"<path>: cannot read it (Permission denied)"``.
     """
     path = os.fspath(path)
     what = describe_path(path)
@@ -180,6 +181,11 @@ def check_input_file(path, kind: str = "a file") -> str:
         raise ValueError(f"{path}: is {what}, not {kind}")
     if not os.path.isfile(path):
         raise ValueError(f"{path}: no such file")
+    try:  # a file without read permission is bad input, said as such (not "cannot write")
+        with open(path, "rb"):
+            pass
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot read it ({exc.strerror or exc})") from None
     return path
 
 
@@ -248,6 +254,11 @@ def check_output_path(path, *, name: str = "path") -> Path:
     text = os.fspath(path)
     if not str(text).strip():
         raise _validate.ParameterError("{0} needs a file name, got an empty one", name)
+    if str(text).endswith(("/", os.sep)) or (os.altsep and str(text).endswith(os.altsep)):
+        raise _validate.ParameterError(
+            f"{{0}} {_validate.literal(text)}: names a folder (it ends in a separator); give the "
+            "name of the file to write, for example "
+            f"{_validate.literal(os.path.join(str(text), 'run.csv'))}", name)
     try:  # a loop of links (ELOOP), a file used as a folder (ENOTDIR), no permission, …
         os.stat(text)
     except FileNotFoundError:

@@ -77,13 +77,43 @@ def _run(a, out, err):
     COMMANDS[a.command](a, out, err)
 
 
+def _usable_stream(stream):
+    """``stream``, able to write every character the messages use (·, −, η, µ) or its stand-in.
+
+    A closed standard error (``2>&-``) becomes a sink, so that bad input still exits 2; a
+    stream whose encoding lacks a character (``PYTHONIOENCODING=ascii``, a Latin-1 terminal)
+    writes ``?`` for it instead of stopping half-way with an encoding error.
+    """
+    if stream is None:
+        import io
+
+        return io.StringIO()
+    encoding = getattr(stream, "encoding", None)
+    if encoding and hasattr(stream, "reconfigure"):
+        try:
+            "·−ηµ≈±²".encode(encoding)
+        except (UnicodeEncodeError, LookupError):
+            try:
+                stream.reconfigure(errors="replace")
+            except (ValueError, OSError):  # a detached or closed stream: leave it as it is
+                pass
+    return stream
+
+
+def _internal_error(exc: BaseException, err) -> int:
+    """One line for an exception no check foresaw: it is a bug, and the line says so (exit 1)."""
+    err.write(f"{PROG}: error: internal error, a bug in shaketable-lab (please report it with the "
+              f"command you ran): {type(exc).__name__}: {_message(exc)}\n")
+    return 1
+
+
 def main(argv=None, out=None, err=None) -> int:
     """Run the command line; returns the exit status.
 
     0 success; 2 bad input, including a destination that cannot be written
-    (checked before anything is computed), with one line on standard error
-    and nothing written; 1 a write that failed on the way (a full disk), one
-    line, nothing half-written; 130 (SIGINT, Ctrl-C), 143 (SIGTERM) or
+    (checked before anything is computed) and a value too large to compute with, with one line
+    on standard error and nothing written; 1 a write that failed on the way (a full disk), one
+    line, nothing half-written, or an internal error (a bug: one line naming it, no traceback); 130 (SIGINT, Ctrl-C), 143 (SIGTERM) or
     129 (SIGHUP): one line, the temporary file removed; 141 quietly when
     standard output is a pipe closed early (``… | head -1``), as Unix tools do.
     Warnings (library warnings, and numpy's numerical ones, which the checks
@@ -96,8 +126,12 @@ def main(argv=None, out=None, err=None) -> int:
     out, err : file-like or None
         Where results and messages go (default: standard output and error).
     """
+    err = _usable_stream(sys.stderr if err is None else err)
     out = sys.stdout if out is None else out
-    err = sys.stderr if err is None else err
+    if out is None:  # started with standard output closed (``>&-``): nowhere to put results
+        err.write(f"{PROG}: error: cannot write standard output: it is closed\n")
+        return 1
+    out = _usable_stream(out)
     _STDOUT[0] = out
     caught = []
     try:
@@ -112,7 +146,7 @@ def main(argv=None, out=None, err=None) -> int:
         from shaketable_lab._validate import NamedParameterError
 
         if not isinstance(exc, NamedParameterError):
-            raise
+            return _internal_error(exc, err)
         err.write(f"{PROG}: error: {_message(exc)}\n")
         return 2
     except SystemExit as exc:  # --help, --version
@@ -132,6 +166,12 @@ def main(argv=None, out=None, err=None) -> int:
             _silence(out)
         err.write(f"{PROG}: error: cannot write {where}: {exc.strerror or exc}\n")
         return 1
+    except (OverflowError, MemoryError) as exc:  # a number or a size beyond what the machine holds
+        err.write(f"{PROG}: error: a value is too large for this computation "
+                  f"({type(exc).__name__}: {_message(exc)}); give smaller options\n")
+        return 2
+    except Exception as exc:  # noqa: BLE001 - one line instead of a traceback, said to be a bug
+        return _internal_error(exc, err)
     finally:
         _STDOUT[0] = None
     seen = set()

@@ -211,7 +211,7 @@ def replay(command: TableCommand, *, ff_gain: float = 0.0, acceleration_ff: bool
         if forbidden in model:
             raise ValueError(f"replay sets {forbidden} from the command; do not pass it")
     friction = Coulomb(2.0) if friction is None else friction
-    rng = np.random.default_rng(_validate.whole_number("seed", seed))
+    rng = np.random.default_rng(_validate.whole_number("seed", seed, maximum=2**128))
     periods = default_periods(60) if periods_s is None else periods_s
     target_spectrum = response_spectrum(command.target, None, periods, damping)
     drive = command.displacement_m
@@ -345,7 +345,7 @@ def spectrum_ratio_study(pga_g=(0.05, 0.1, 0.2, 0.3), frictions_a=(1.0, 2.0, 3.0
     pgas = np.asarray(pga_g, dtype=float)
     fcs = np.asarray(frictions_a, dtype=float)
     if pgas.ndim != 1 or pgas.size == 0 or np.any(pgas <= 0) or not np.all(np.isfinite(pgas)):
-        raise ValueError("pga_g must be a non-empty sequence of PGAs > 0")
+        raise _validate.ParameterError("{0} must be a non-empty sequence of PGAs > 0", "pga_g")
     if fcs.ndim != 1 or fcs.size == 0 or np.any(fcs < 0) or not np.all(np.isfinite(fcs)):
         raise ValueError("frictions_a must be a non-empty sequence of levels >= 0")
     base = kanai_tajimi(duration_s=duration_s, seed=seed, pga_g=1.0,

@@ -162,14 +162,14 @@ def response_spectrum(acceleration, dt_s: float, periods_s=None, damping: float 
         dt_s = acceleration.dt_s if dt_s is None else dt_s
         acceleration = acceleration.acceleration_g
     if dt_s is None:
-        raise ValueError("dt_s must be given for an array of samples")
+        raise _validate.ParameterError("{0} must be given for an array of samples", "dt_s")
     dt_s = _validate.positive("dt_s", dt_s)
     a = _validate.real_array("acceleration", acceleration, finite=False)
     if a.ndim != 1 or a.size < 2 or not np.all(np.isfinite(a)):
         raise ValueError("acceleration must be a 1-D array of at least 2 finite samples")
     damping = _validate.finite("damping", damping)
     if not 0.0 <= damping < 1.0:
-        raise ValueError(f"damping must lie in [0, 1), got {damping!r}")
+        raise _validate.ParameterError(f"{{0}} must lie in [0, 1), got {_validate.show(damping)}", "damping")
     periods = default_periods() if periods_s is None else _validate.real_array("periods_s", periods_s, finite=False)
     if periods.ndim != 1 or periods.size == 0 or not np.all(np.isfinite(periods)) or np.any(periods <= 0):
         raise ValueError("periods_s must be a non-empty 1-D sequence of periods > 0")

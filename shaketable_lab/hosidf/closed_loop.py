@@ -283,7 +283,7 @@ def closed_loop_noise_floor(harmonics: int = 10, *, noise_m: float = 1e-4, n_per
     P = _validate.whole_multiple("fs_hz", fs_hz, f0_hz)
     K = _validate.whole_number("harmonics", harmonics, minimum=1)
     if K >= P / 2:
-        raise ValueError(f"harmonics must be below P/2 = {P / 2:g}, got {K}")
+        raise _validate.ParameterError(f"{{0}} must be below P/2 = {P / 2:g}, got {K}", "harmonics")
     gains = PAPER_GAINS if gains is None else gains
     alpha = derivative_filter_coefficient(fs_hz, derivative_cutoff_hz)
     den = sampled_characteristic_polynomial(gains, fs_hz, derivative_cutoff_hz)

@@ -80,7 +80,8 @@ def single_sided_spectra(periods, harmonics: int, *, fs_hz: float, f0_hz: float,
     P = p.shape[-1]
     K = _validate.whole_number("harmonics", harmonics, minimum=1)
     if K >= P / 2:
-        raise ValueError(f"harmonics must be below P/2 = {P / 2:g} (the Nyquist bin), got {K}")
+        raise _validate.ParameterError(f"{{0}} must be below P/2 = {P / 2:g} (the Nyquist bin), got {K}",
+                                       "harmonics")
     Y = np.fft.rfft(p, axis=-1)[..., :K + 1] / P
     Y[..., 1:] *= 2.0
     N = p.shape[-2]

@@ -145,7 +145,7 @@ class CompensationComparison:
         a0, a1 = self.analysis_uncompensated, self.analysis_compensated
         K = _validate.whole_number("harmonics", harmonics, minimum=2)
         if K > a0.k[-1]:
-            raise ValueError(f"harmonics must be <= the analysed K = {a0.k[-1]}, got {K}")
+            raise _validate.ParameterError(f"{{0}} must be <= the analysed K = {a0.k[-1]}, got {K}", "harmonics")
         from shaketable_lab.theory import predicted_harmonics
 
         settings = self.uncompensated.settings

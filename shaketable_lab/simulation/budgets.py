@@ -84,7 +84,19 @@ def lugre_substeps_per_sample(friction: LuGre, K_f: float, fs_hz: float) -> int:
         raise TypeError(f"friction must be a LuGre, got {type(friction).__name__}")
     K_f = _validate.positive("K_f", K_f)
     fs_hz = _validate.positive("fs_hz", fs_hz)
-    return max(1, math.ceil(_lugre_substeps_float(friction, K_f, fs_hz) - 1e-9))
+    steps = _lugre_substeps_float(friction, K_f, fs_hz)
+    if not steps < 1e15:  # a bristle so stiff or damped that no step count is computable
+        raise _validate.ParameterError(
+            f"LuGre friction with {{0}} = {_validate.show(friction.bristle_stiffness_a_per_m)} and "
+            f"{{1}} = {_validate.show(friction.bristle_damping_a_s_per_m)} would need "
+            f"{steps:.3g} sub-steps per sample at {{2}} = {fs_hz:g} Hz: beyond any computation",
+            "bristle_stiffness_a_per_m", "bristle_damping_a_s_per_m", "fs_hz")
+    return max(1, math.ceil(steps - 1e-9))
+
+
+def _ceil_steps(steps: float) -> float:
+    """Whole sub-steps (at least 1) as a float; inf stays inf, for the work check to refuse."""
+    return max(1.0, math.ceil(steps - 1e-9)) if steps < 1e300 else math.inf
 
 
 def _lugre_rates(friction: LuGre, K_f: float) -> tuple[float, float]:
@@ -129,7 +141,7 @@ def _substeps_per_row(frictions, K_f: float, fs_hz: float, stribeck_substeps: in
     for f in frictions:
         if isinstance(f, LuGre):
             out.append(float(lugre_substeps) if lugre_substeps is not None else
-                       max(1.0, math.ceil(_lugre_substeps_float(f, K_f, fs_hz) - 1e-9)))
+                       _ceil_steps(_lugre_substeps_float(f, K_f, fs_hz)))
         elif f.has_stribeck:
             out.append(float(stribeck_substeps))
         else:

@@ -127,7 +127,7 @@ class MysteryTable:
     """
 
     def __init__(self, seed: int):
-        self._seed = _validate.whole_number("seed", seed)
+        self._seed = _validate.whole_number("seed", seed, maximum=2**128)
         rng = np.random.default_rng(self._seed)
         preset = SHAKE_TABLE_II
         mass = preset.plant.total_mass_kg * rng.uniform(*MASS_FACTOR_RANGE)

@@ -25,12 +25,15 @@ from shaketable_lab.model.tables import TableLimits, get_table
 from shaketable_lab.simulation.budgets import run_memory_bytes
 from shaketable_lab.simulation.signals import SampledReference, SineReference
 
-__all__ = ["FF_SIGN_SOURCES", "MAX_AMPLITUDE_M", "MAX_CURRENT_A", "MAX_NOISE_M", "LoopSettings"]
+__all__ = ["FF_SIGN_SOURCES", "MIN_AMPLITUDE_M", "MAX_AMPLITUDE_M", "MAX_CURRENT_A", "MAX_NOISE_M", "LoopSettings"]
 
 
 FF_SIGN_SOURCES = ("reference", "measured")
 """Where the friction feedforward's sign can come from (see :class:`LoopSettings`)."""
 
+
+MIN_AMPLITUDE_M = 1e-100
+"""Smallest reference amplitude, m: the squares of errors a fraction of it stay normal floats."""
 
 MAX_AMPLITUDE_M = 1e3
 """Largest reference amplitude, m: beyond it squares of errors and accelerations leave float64's
@@ -222,6 +225,12 @@ def _loop_settings(*, plant, gains, reference, amplitude_m, f0_hz, periods, dura
                                        f"reference's rate {reference.fs_hz:g} Hz", "fs_hz")
     if isinstance(reference, SineReference):
         _validate.at_most("amplitude_m", float(reference.amplitude_m), MAX_AMPLITUDE_M, "m")
+        if reference.amplitude_m < MIN_AMPLITUDE_M:
+            raise _validate.ParameterError(
+                f"{{0}} must be at least {MIN_AMPLITUDE_M:g} m, got "
+                f"{_validate.show(reference.amplitude_m)}: below it the squares of the tracking "
+                "error leave float64's normal range and the metrics would be 0 % RMS and 100 % "
+                "peak", "amplitude_m")
     f0 = reference.f0_hz
     if duration_s is not None:
         duration_s = _validate.positive("duration_s", duration_s)
@@ -276,7 +285,7 @@ def _loop_settings(*, plant, gains, reference, amplitude_m, f0_hz, periods, dura
         limits.check_reference(position_peak_m=peaks[0], velocity_peak_m_s=peaks[1],
                                acceleration_peak_m_s2=peaks[2])
     if not isinstance(seed, np.random.Generator):
-        seed = _validate.whole_number("seed", seed)
+        seed = _validate.whole_number("seed", seed, maximum=2**128)
     return LoopSettings(plant, gains, reference, fs_hz, n, noise_m,
                         seed if not isinstance(seed, np.random.Generator) else None,
                         None if derivative_cutoff_hz is None else float(derivative_cutoff_hz),

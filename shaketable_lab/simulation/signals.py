@@ -21,7 +21,11 @@ import numpy as np
 
 from shaketable_lab import _validate
 
-__all__ = ["SineReference", "SampledReference", "uniform_noise", "as_generator"]
+__all__ = ["MIN_F0_HZ", "SineReference", "SampledReference", "uniform_noise", "as_generator"]
+
+
+MIN_F0_HZ = 1e-6
+"""Lowest reference frequency, Hz (below it a period outlasts any experiment: 11.6 days)."""
 
 
 @dataclass(frozen=True)
@@ -41,7 +45,10 @@ class SineReference:
 
     def __post_init__(self):
         _validate.positive("amplitude_m", self.amplitude_m)
-        _validate.positive("f0_hz", self.f0_hz)
+        if _validate.positive("f0_hz", self.f0_hz) < MIN_F0_HZ:
+            raise _validate.ParameterError(
+                f"{{0}} must be at least {MIN_F0_HZ:g} Hz (a period of {1 / MIN_F0_HZ / 86400:.3g} "
+                f"days), got {_validate.show(self.f0_hz)}", "f0_hz")
 
     def sample(self, n_samples: int, fs_hz: float):
         """Return ``t, r, dr/dt, d²r/dt²`` at ``n_samples`` instants ``k/fs_hz``.
