@@ -104,7 +104,7 @@ def _analysis_options(a) -> dict:
                 skip_periods=a.skip_periods, eta=a.eta, method=a.method, scale=a.scale,
                 detrend=None if a.detrend == "none" else a.detrend, current=a.current,
                 current_limit_a=a.current_limit, input_scale=a.input_scale,
-                output_scale=a.output_scale)
+                output_scale=a.output_scale, max_gap_periods=a.max_gap)
 
 
 def _cmd_analyze(a, out, err):

@@ -145,6 +145,9 @@ def _add_measurement_options(p):
                    help="sample rate, Hz, for a file without a time column")
     g.add_argument("--fill-gaps", choices=("interpolate",), default=None,
                    help="fill missing samples by linear interpolation (default: refuse gaps)")
+    g.add_argument("--max-gap", type=float, default=0.01, metavar="PERIODS",
+                   help="longest gap --fill-gaps may bridge, in periods of f0 (default "
+                        "%(default)s: a longer straight line replaces the harmonics)")
     g.add_argument("--dedupe", action="store_true",
                    help="remove rows that repeat a time stamp (default: refuse them)")
     g.add_argument("--drop", action="append", default=[], metavar="COL",
@@ -160,7 +163,8 @@ def _add_measurement_options(p):
     g.add_argument("--current", default=None, metavar="COL",
                    help="current column, for the saturation check")
     g.add_argument("--current-limit", type=float, default=None, metavar="A",
-                   help="amplifier limit, A (default: the largest |current| in the file)")
+                   help="amplifier limit, A: the share of samples at it is reported (without it, no "
+                        "saturation check: every record reaches its own largest |current|)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -287,6 +291,7 @@ _OPTION_OF = {"fs_hz": "--fs", "f0_hz": "--f0", "noise_m": "--noise", "ff_gain":
               "derivative_cutoff_hz": "--derivative-cutoff", "ff_min": "--ff-min",
               "ff_max": "--ff-max", "harmonics": "--harmonics", "eta": "--eta",
               "skip_periods": "--skip-periods", "current_limit_a": "--current-limit",
+              "max_gap_periods": "--max-gap",
               "delay_samples": "--delay-samples", "bristle_stiffness_a_per_m": "--sigma0",
               "bristle_damping_a_s_per_m": "--sigma1", "repeat": "--repeat",
               "ilc_iterations": "--ilc-iterations", "time_scale": "--time-scale",

@@ -23,13 +23,18 @@ from shaketable_lab.measurements.record import Measurement
 if TYPE_CHECKING:  # annotations only (hosidf is imported on use)
     from shaketable_lab.hosidf import HarmonicAnalysis
 
-__all__ = ["MeasuredAnalysis", "analyze_measurement", "LENGTH_UNITS", "length_unit", "steady_state"]
+__all__ = ["MeasuredAnalysis", "analyze_measurement", "LENGTH_UNITS", "length_unit", "steady_state",
+           "MAX_GAP_PERIODS"]
 
 LENGTH_UNITS = {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6, "µm": 1e-6, "μm": 1e-6,
                 "nm": 1e-9, "in": 0.0254}
 """Length units a units row or a column name may give, with their factor to metres."""
 
 _NAME_UNIT = re.compile(r"(?:[_ ]|\s*[\(\[])(m|cm|mm|um|µm|μm|nm|in)[\)\]]?\s*$", re.IGNORECASE)
+MAX_GAP_PERIODS = 0.01
+"""Longest interpolated gap accepted by default, periods of f0 (1 %: a chord across 1 % of a
+period departs from the 10th harmonic by at most (2π·10·0.01)²/8 ≈ 5 % of it, locally)."""
+
 H1_RANGE = (0.2, 5.0)
 """|H_1| of a position over a position outside this range is warned about (a unit mix-up)."""
 
@@ -161,7 +166,7 @@ class MeasuredAnalysis:
     drift_m_s : float
         Slope of the output's per-period mean, output units per s (m/s for a position).
     saturation_fraction : float or None
-        Fraction of the samples at the current limit (None without a current column).
+        Fraction of the samples at the current limit (None without a current column and a limit).
     t_start_s : float
         Start of the analysed window, s.
     samples_used : int
@@ -217,6 +222,7 @@ class MeasuredAnalysis:
                        "samples": self.samples_used, "duration_s": a.n_periods / a.f0_hz},
             "timing": {"time_column": m.time_column, "time_unit": m.time_unit,
                        "jitter_periods": m.jitter, "gaps_filled": m.gaps_filled,
+                       "longest_gap_samples": m.longest_gap,
                        "duplicates_removed": m.duplicates_removed, "notes": list(m.notes)},
             "dc": float(a.Y[0].real), "input_dc": self.input_dc,
             "input_amplitude": self.input_amplitude, "input_distortion": self.input_distortion,
@@ -241,7 +247,8 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
                         eta: float = 0.95, method: str = "paper", scale: float = 1.0,
                         detrend: str | None = None, current: str | None = None,
                         current_limit_a: float | None = None, input_scale: float | None = None,
-                        output_scale: float | None = None) -> MeasuredAnalysis:
+                        output_scale: float | None = None,
+                        max_gap_periods: float = MAX_GAP_PERIODS) -> MeasuredAnalysis:
     """HOSIDFs, cost and warnings of a measured record.
 
     Parameters
@@ -266,12 +273,16 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
     input_scale, output_scale : float or None
         Factors applied to the input and to the output. Default: the column's length unit
         from the units row or its name (``mm`` gives 1e-3, :func:`length_unit`), else 1.
+    max_gap_periods : float
+        Longest gap the reader may have filled by interpolation, in periods of f0 (default
+        :data:`MAX_GAP_PERIODS`): a longer straight line across the record replaces its
+        harmonics (a 2 s gap in a 1 Hz record left |Y_k| 18–20 % low).
     detrend : str or None
         ``"linear"`` removes a straight line from the output first.
     current : str or None
-        Current column for the saturation check.
+        Current column for the saturation check (made only with ``current_limit_a``).
     current_limit_a : float or None
-        Amplifier limit, A.
+        Amplifier limit, A: the share of the samples at it is reported and warned about.
 
     Returns
     -------
@@ -301,6 +312,15 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
         raise _validate.ParameterTypeError(
             f"{{0}} must be a Measurement (see read_measurement), got {type(measurement).__name__}",
             "measurement")
+    max_gap_periods = _validate.nonnegative("max_gap_periods", max_gap_periods)
+    if m.longest_gap and m.longest_gap / m.fs_hz > max_gap_periods / f0_hz:
+        raise _validate.ParameterError(
+            f"{_validate.literal(m.path)}: the longest gap filled by interpolation is "
+            f"{m.longest_gap} samples ({m.longest_gap / m.fs_hz:.4g} s, "
+            f"{m.longest_gap * f0_hz / m.fs_hz:.3g} periods at f0 = {f0_hz:g} Hz), beyond {{0}} = "
+            f"{max_gap_periods:g} periods: a straight line that long replaces the harmonics it "
+            "crosses; analyse the record on either side of the gap, or raise {0}",
+            "max_gap_periods")
     method = _check_method(method)
     if detrend not in (None, "none", "linear"):
         raise _validate.ParameterError(f"{{0}} must be 'linear' or None, got "
@@ -385,23 +405,31 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
     # what the record resolves: 3 sigma of the Cramer-Rao bound, or a 1e-4 cycle slip
     crlb = np.sqrt(24.0) * noise_in / (2 * np.pi * max(amp_in, 1e-300) * duration * np.sqrt(n_sel))
     resolution = float(max(3 * crlb, 1e-4 / duration, 1e-9 * f0_hz))
-    if abs(f_est - f0_hz) > resolution:
-        warn("f0_mismatch", f"the input column {in_name!r} oscillates at {f_est:.6g} Hz, not at "
-             f"--f0 {f0_hz:g} Hz: the difference exceeds what {duration:.4g} s resolve "
-             f"({resolution:.2g} Hz); the harmonic bins leak")
     excess = np.sqrt(max(float(np.dot(resid, resid)) / resid.size - noise_in ** 2, 0.0))
     del resid
     distortion = float(excess / (amp_in / np.sqrt(2))) if amp_in > 0 else float("inf")
     if distortion > 0.01:
+        # a distorted input's frequency estimate is no evidence of a wrong --f0 (following it
+        # moved J by 15 %): name the causes a record can have instead
+        cause = (f"{m.gaps_filled} of its samples were filled by interpolation, the likely cause"
+                 if m.gaps_filled else "a fade-in, a gap, a transient or a reference that is "
+                 "not a sine (a triangle) gives this")
         warn("input_not_sinusoid", f"column {in_name!r}: the input is not a clean sinusoid at "
              f"f0: it deviates from its best sine by {100 * distortion:.3g} % (RMS, beyond its "
-             "noise; limit 1 %); is the input column the excitation?")
+             f"noise; limit 1 %): {cause}; is the input column the excitation?")
+    elif abs(f_est - f0_hz) > resolution:
+        warn("f0_mismatch", f"the input column {in_name!r} oscillates at {f_est:.6g} Hz, not at "
+             f"--f0 {f0_hz:g} Hz: the difference exceeds what {duration:.4g} s resolve "
+             f"({resolution:.2g} Hz); the harmonic bins leak")
     # saturation
     sat = None
-    if current is not None:
+    if current is not None and current_limit_a is None:
+        m.column(current)  # a wrong name is still an error
+    if current is not None and current_limit_a is not None:
+        # without the amplifier's limit nothing can be said: max|i| is reached by every record
+        # (it warned on every clean one), and a flat top is what a logger's rounding gives too
         i = m.column(current)
-        limit = current_limit_a if current_limit_a is not None else float(np.max(np.abs(i)))
-        limit = _validate.positive("current_limit_a", limit)
+        limit = _validate.positive("current_limit_a", current_limit_a)
         sat = float(np.mean(np.abs(i) >= limit * (1 - 1e-6)))
         if sat > 0:
             warn("saturation", f"the current {current!r} sits at the limit ±{limit:g} A in "

@@ -114,7 +114,7 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
     t_col, t_raw = t_raw
     t = t_raw if TIME_UNITS[t_unit] == 1.0 else t_raw * TIME_UNITS[t_unit]
     del t_raw
-    t, data, jitter, filled, removed, more = regularize(
+    t, data, jitter, filled, removed, more, longest = regularize(
         t, data, path=path, line_of=line_of, fill_gaps=fill_gaps, dedupe=dedupe,
         jitter_limit=jitter_limit)
     fs = 1.0 / (t[1] - t[0]) if t.size > 1 else float("nan")
@@ -122,7 +122,8 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
         raise ValueError(f"{path}: the time column gives fs = {fs:.6g} Hz, not the --fs {fs_hz:g} Hz "
                          "given; drop --fs or check the time unit (--time-unit)")
     return Measurement(t, {n: data[:, j] for j, n in enumerate(names)}, float(fs), path, fmt,
-                       t_col, t_unit, jitter, filled, removed, units, tuple(notes + more))
+                       t_col, t_unit, jitter, filled, removed, units, tuple(notes + more),
+                       longest)
 
 
 def _time_unit_of(name: str):

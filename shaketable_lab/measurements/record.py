@@ -50,6 +50,8 @@ class Measurement:
         Units of the columns from a units row, where the file has one.
     notes : tuple of str
         What was repaired or assumed while reading.
+    longest_gap : int
+        The longest gap filled by interpolation, samples (0 without one).
     """
 
     t_s: np.ndarray
@@ -64,6 +66,7 @@ class Measurement:
     duplicates_removed: int = 0
     units: dict[str, str] = field(default_factory=dict)
     notes: tuple[str, ...] = ()
+    longest_gap: int = 0
 
     @property
     def names(self) -> list[str]:

@@ -37,7 +37,8 @@ def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
     Returns
     -------
     tuple
-        ``(t_s, data, jitter, gaps_filled, duplicates_removed, notes)``.
+        ``(t_s, data, jitter, gaps_filled, duplicates_removed, notes, longest_gap)``: the
+        longest gap filled, in samples (0 without one).
 
     Raises
     ------
@@ -112,7 +113,7 @@ def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
                          f"{t0 + rel[i]:.9g} s) is {100 * (jitter if jitter > jitter_limit else 0.5):.3g} % of the sample "
                          f"period {step:.6g} s off the grid (accepted: {100 * jitter_limit:g} %)")
     gaps = np.nonzero(steps > 1)[0]
-    filled = 0
+    filled = longest = 0
     if gaps.size:
         i = int(gaps[0])
         missing = int(np.sum(steps[gaps] - 1))
@@ -123,7 +124,7 @@ def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
                              "--fill-gaps interpolate")
         full = np.arange(n[-1] + 1)
         data = np.column_stack([np.interp(full, n, data[:, j]) for j in range(data.shape[1])])
-        filled = missing
+        filled, longest = missing, int(np.max(steps[gaps]) - 1)
         notes.append(f"{missing} missing samples in {gaps.size} gaps filled by linear interpolation")
         n = full
     if abs(t0) > _EPOCH_S:
@@ -133,7 +134,7 @@ def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
     if jitter > 1e-6:
         notes.append(f"time stamps jitter by up to {100 * jitter:.3g} % of the sample period: "
                      "analysed on the nominal grid")
-    return t0 + n * step, data, jitter, filled, removed, notes
+    return t0 + n * step, data, jitter, filled, removed, notes, longest
 
 
 def _line_fit(x, y):
