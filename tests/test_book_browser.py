@@ -7,7 +7,7 @@ from pathlib import Path
 from urllib.parse import urlparse
 
 import pytest
-from browser_support import (HTML, PHONE, ROOT, WCAG21_AA_TAGS, axe_source, built_pages,
+from browser_support import (AXE_JS, HTML, PHONE, ROOT, WCAG21_AA_TAGS, axe_source, built_pages,
                              goto_settled, launched_browser, offline_context, require, served,
                              wait_until_typeset)
 
@@ -61,50 +61,120 @@ def test_every_chapter_is_built():
         assert (HTML / "book" / f"{n}.html").stat().st_size < 600_000, n
 
 
-@pytest.mark.parametrize("page_path", ["index.html"] + PAGES)
-def test_page_loads_offline_with_images_math_and_links(site, page_path):
+_AXE_RUN = """async (tags) => {
+    const r = await axe.run(document, {runOnly: {type: 'tag', values: tags}});
+    return r.violations.map(v => v.id + ' (' + v.impact + '): ' +
+        v.nodes.slice(0, 5).map(n => n.target.join(' ')).join(' | '));
+}"""
+
+
+@pytest.fixture(scope="module")
+def visits(site):
+    """Each page opened once per way a reader sees it, its checks' findings kept for the tests.
+
+    ``visits(page_path)``: a desktop window (1280 x 800) in light mode, no network: the first
+    load's bytes (before lazy figures are asked for), then the load checks (every image, every
+    equation typeset, links, nothing fetched from outside) and axe-core's WCAG 2.1 A/AA check.
+    ``visits(page_path, "dark")``: axe in dark mode; ``visits(page_path, "phone")``: the 390 px
+    layout.  Opening each page three times instead of five (the checks used to load it one
+    each) takes about 40 % off the browser tests; each check still fails on its own.
+    """
     base, browser = site
-    ctx, page, response, external, failed = _open(browser, base, page_path)
+    axe = axe_source() if AXE_JS.exists() else None
+    seen = {}
+
+    def visit(page_path, how="desktop"):
+        key = (page_path, how)
+        if key not in seen:
+            seen[key] = _visit(browser, base, page_path, how, axe)
+        return seen[key]
+    return visit
+
+
+def _visit(browser, base, page_path, how, axe):
+    found = {}
+    if how == "phone":
+        ctx = offline_context(browser, **PHONE)
+    else:
+        ctx = offline_context(browser, mode="dark" if how == "dark" else "light",
+                              viewport={"width": 1280, "height": 800})
+    external, failed, fetched = [], [], {}
+
+    def route(r):  # offline_context's rule, recording what it refuses
+        host = urlparse(r.request.url).hostname
+        if r.request.url.startswith(("data:", "blob:")) or host == "127.0.0.1":
+            r.continue_()
+        else:
+            external.append(r.request.url)
+            r.abort()
+
+    ctx.unroute("**/*")
+    ctx.route("**/*", route)
     try:
-        assert response.status == 200
-        # wait for what is checked below (images decoded, every equation typeset) rather than
-        # for network idle, which the API page (~560 equations) did not always reach on the
-        # shared CI machine; the bound is generous: this checks that the page loads, not its speed
-        # figures load lazily (tools/book_html.py); here every one is asked for at once
-        page.evaluate("() => document.querySelectorAll('img[loading=lazy]').forEach(i => { i.loading = 'eager'; })")
-        page.wait_for_function("""() => Array.from(document.images).every(i => i.complete)
-            && Array.from(document.querySelectorAll('.math'))
-                    .every(e => e.querySelector('mjx-container'))""", timeout=120_000)
-        # every image loaded
-        broken = page.evaluate("""() => Array.from(document.images)
-            .filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.src)""")
-        assert broken == []
-        # equations typeset by the book's own MathJax: output present, no raw TeX left
-        if page.locator(".math").count() > 0:
-            page.wait_for_function("() => document.querySelectorAll('mjx-container').length > 0",
-                                   timeout=60_000)
-            raw = page.evaluate("""() => Array.from(document.querySelectorAll('.math'))
-                .filter(e => !e.querySelector('mjx-container')).length""")
-            assert raw == 0
-            text = page.inner_text("article")
-            assert "\\frac" not in text and "\\tag" not in text and "$$" not in text
-        # Markdown outputs (tables) are rendered, not shown as raw pipes
-        assert not re.search(r"\|\s*[-—–]+\s*\|", page.inner_text("article")), "raw Markdown table"
-        # internal links resolve
-        hrefs = page.evaluate("() => Array.from(document.querySelectorAll('a[href]')).map(a => a.href)")
-        for href in set(hrefs):
-            url = urlparse(href)
-            if url.hostname != "127.0.0.1" or url.scheme not in ("http", "https"):
-                continue
-            target = HTML / url.path.lstrip("/")
-            if url.path.endswith("/"):
-                target = target / "index.html"
-            assert target.exists(), f"{page_path}: broken link {href}"
-        # nothing is fetched from outside the book: it works from a copy with no network
-        assert external == [], external
-        assert failed == [], failed
+        page = ctx.new_page()
+        page.on("requestfailed", lambda req: failed.append(req.url))
+        page.on("requestfinished",
+                lambda req: fetched.__setitem__(req.url, req.sizes()["responseBodySize"]))
+        response = goto_settled(page, base, page_path)
+        wait_until_typeset(page)
+        found["theme"] = page.evaluate("() => document.documentElement.dataset.theme")
+        if how == "phone":
+            found["overflow"] = page.evaluate(_OVERFLOW)
+            return found
+        if how == "desktop":
+            page.wait_for_load_state("networkidle")
+            found["fetched"] = dict(fetched)
+            found["math_count"] = page.locator(".math").count()
+            found.update(_load_checks(page, response))
+        if axe is not None:
+            page.add_script_tag(content=axe)
+            found["axe"] = page.evaluate(_AXE_RUN, WCAG21_AA_TAGS)
+        found["external"], found["failed"] = list(external), list(failed)
+        return found
     finally:
         ctx.close()
+
+
+def _load_checks(page, response) -> dict:
+    """What a reader gets: status, images, typeset equations, rendered tables, the links."""
+    out = {"status": response.status}
+    # figures load lazily (tools/book_html.py); here every one is asked for at once
+    page.evaluate("() => document.querySelectorAll('img[loading=lazy]').forEach(i => { i.loading = 'eager'; })")
+    page.wait_for_function("""() => Array.from(document.images).every(i => i.complete)
+        && Array.from(document.querySelectorAll('.math'))
+                .every(e => e.querySelector('mjx-container'))""", timeout=120_000)
+    out["broken"] = page.evaluate("""() => Array.from(document.images)
+        .filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.src)""")
+    out["raw_math"] = page.evaluate("""() => Array.from(document.querySelectorAll('.math'))
+        .filter(e => !e.querySelector('mjx-container')).length""")
+    out["article"] = page.inner_text("article") if page.locator("article").count() else ""
+    out["hrefs"] = page.evaluate("() => Array.from(document.querySelectorAll('a[href]')).map(a => a.href)")
+    return out
+
+
+@pytest.mark.parametrize("page_path", ["index.html"] + PAGES)
+def test_page_loads_offline_with_images_math_and_links(visits, page_path):
+    v = visits(page_path)
+    assert v["status"] == 200
+    assert v["broken"] == []  # every image loaded
+    # equations typeset by the book's own MathJax: output present, no raw TeX left
+    assert v["raw_math"] == 0
+    if v["math_count"]:
+        assert "\\frac" not in v["article"] and "\\tag" not in v["article"] and "$$" not in v["article"]
+    # Markdown outputs (tables) are rendered, not shown as raw pipes
+    assert not re.search(r"\|\s*[-—–]+\s*\|", v["article"]), "raw Markdown table"
+    # internal links resolve
+    for href in set(v["hrefs"]):
+        url = urlparse(href)
+        if url.hostname != "127.0.0.1" or url.scheme not in ("http", "https"):
+            continue
+        target = HTML / url.path.lstrip("/")
+        if url.path.endswith("/"):
+            target = target / "index.html"
+        assert target.exists(), f"{page_path}: broken link {href}"
+    # nothing is fetched from outside the book: it works from a copy with no network
+    assert v["external"] == [], v["external"]
+    assert v["failed"] == [], v["failed"]
 
 
 def test_chapter_pages_offer_the_notebook_download(site):
@@ -173,31 +243,14 @@ def test_every_frame_is_there_and_the_lab_page_stays_small():
 
 # --- accessibility, phone layout, weight (issue 13) ----------------------------------------------
 
-@pytest.fixture(scope="module")
-def axe():
-    return axe_source()
-
-
 @pytest.mark.parametrize("mode", ["light", "dark"])
 @pytest.mark.parametrize("page_path", ALL_PAGES)
-def test_axe_finds_no_wcag21_aa_violation(site, axe, page_path, mode):
-    base, browser = site
-    ctx = offline_context(browser, mode=mode)
-    try:
-        page = ctx.new_page()
-        goto_settled(page, base, page_path)
-        wait_until_typeset(page)
-        # the page really is in the mode under test (the theme reads the reader's stored choice)
-        assert page.evaluate("() => document.documentElement.dataset.theme") == mode
-        page.add_script_tag(content=axe)
-        violations = page.evaluate("""async (tags) => {
-            const r = await axe.run(document, {runOnly: {type: 'tag', values: tags}});
-            return r.violations.map(v => v.id + ' (' + v.impact + '): ' +
-                v.nodes.slice(0, 5).map(n => n.target.join(' ')).join(' | '));
-        }""", WCAG21_AA_TAGS)
-        assert violations == [], f"{page_path} ({mode}): " + "; ".join(violations)
-    finally:
-        ctx.close()
+def test_axe_finds_no_wcag21_aa_violation(visits, page_path, mode):
+    require(AXE_JS.exists(), "axe-core is not installed (npm ci)")
+    v = visits(page_path, "desktop" if mode == "light" else "dark")
+    # the page really is in the mode under test (the theme reads the reader's stored choice)
+    assert v["theme"] == mode
+    assert v["axe"] == [], f"{page_path} ({mode}): " + "; ".join(v["axe"])
 
 
 def test_root_redirect_is_a_labelled_page():
@@ -239,43 +292,26 @@ _OVERFLOW = """() => {
 
 
 @pytest.mark.parametrize("page_path", ALL_PAGES)
-def test_no_horizontal_overflow_on_a_390_px_phone(site, page_path):
-    base, browser = site
-    ctx = offline_context(browser, **PHONE)
-    try:
-        page = ctx.new_page()
-        goto_settled(page, base, page_path)
-        wait_until_typeset(page)
-        r = page.evaluate(_OVERFLOW)
-        assert r["page"] <= r["W"], f"{page_path}: the page is {r['page']} px wide on a {r['W']} px screen"
-        assert r["sticking"] == [], f"{page_path}: cut off at {r['W']} px: {r['sticking']}"
-        assert r["unreachable"] == [], f"{page_path}: scroll boxes without a keyboard stop: {r['unreachable']}"
-    finally:
-        ctx.close()
+def test_no_horizontal_overflow_on_a_390_px_phone(visits, page_path):
+    r = visits(page_path, "phone")["overflow"]
+    assert r["page"] <= r["W"], f"{page_path}: the page is {r['page']} px wide on a {r['W']} px screen"
+    assert r["sticking"] == [], f"{page_path}: cut off at {r['W']} px: {r['sticking']}"
+    assert r["unreachable"] == [], f"{page_path}: scroll boxes without a keyboard stop: {r['unreachable']}"
 
 
 @pytest.mark.parametrize("page_path", ALL_PAGES)
-def test_first_load_stays_within_the_page_weight_budget(site, page_path):
-    base, browser = site
-    ctx = offline_context(browser, viewport={"width": 1280, "height": 800})
-    try:
-        page = ctx.new_page()
-        fetched = {}
-        page.on("requestfinished", lambda req: fetched.__setitem__(req.url, req.sizes()["responseBodySize"]))
-        goto_settled(page, base, page_path)
-        wait_until_typeset(page)
-        page.wait_for_load_state("networkidle")
-        total = sum(fetched.values())
-        biggest = sorted(fetched.items(), key=lambda kv: -kv[1])[:5]
-        assert total <= FIRST_LOAD_BUDGET_BYTES, (
-            f"{page_path}: {total / 1e6:.2f} MB on first load; biggest: "
-            + ", ".join(f"{urlparse(u).path.rsplit('/', 1)[-1]} {n / 1e3:.0f} kB" for u, n in biggest))
-        # the 1.5 MB icon script is gone, and MathJax comes only where there is an equation
-        assert not any("fontawesome.js" in u for u in fetched)
-        if page.locator(".math").count() == 0:
-            assert not any("/_static/mathjax/" in u for u in fetched), f"{page_path} loads MathJax without math"
-    finally:
-        ctx.close()
+def test_first_load_stays_within_the_page_weight_budget(visits, page_path):
+    v = visits(page_path)
+    fetched = v["fetched"]
+    total = sum(fetched.values())
+    biggest = sorted(fetched.items(), key=lambda kv: -kv[1])[:5]
+    assert total <= FIRST_LOAD_BUDGET_BYTES, (
+        f"{page_path}: {total / 1e6:.2f} MB on first load; biggest: "
+        + ", ".join(f"{urlparse(u).path.rsplit('/', 1)[-1]} {n / 1e3:.0f} kB" for u, n in biggest))
+    # the 1.5 MB icon script is gone, and MathJax comes only where there is an equation
+    assert not any("fontawesome.js" in u for u in fetched)
+    if v["math_count"] == 0:
+        assert not any("/_static/mathjax/" in u for u in fetched), f"{page_path} loads MathJax without math"
 
 
 _PATH_OR_HASH = re.compile(r"(\.(png|jpe?g|svg|gif|webp)\b)|[0-9a-f]{16,}|^(\.\./|/|_images)", re.I)
