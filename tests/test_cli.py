@@ -1,4 +1,9 @@
-"""The command line, in-process (fast) and once as a real subprocess."""
+"""The command line, in-process (fast) and once as a real subprocess.
+
+Bad input to ``replay``, ``experiment`` and ``sweep`` is refused before anything is computed or
+allocated, with one line on standard error and exit status 2 naming the option (never the
+library's parameter name).
+"""
 
 import io
 import json
@@ -9,8 +14,11 @@ import sys
 import numpy as np
 import pytest
 
-from shaketable_lab import cli
+from shaketable_lab import _validate, cli
 from shaketable_lab.cli import main
+from shaketable_lab.earthquakes.ground_motion import MAX_PGA_G
+from shaketable_lab.measurements import ff_from_name
+from shaketable_lab.tuning import COST_METHODS
 
 
 def run(*argv, out=None):
@@ -446,3 +454,107 @@ def test_main_silences_standard_output_after_a_broken_pipe(tmp_path):
     finally:
         os.close(fd)
     assert path.read_bytes() == b""
+
+
+# ---------------------------------------------------------------------------------------------
+# the parser takes the cost names from the tuning module
+
+
+def test_cost_names_come_from_the_tuning_module():
+    parser = cli.build_parser()
+    subs = next(a for a in parser._actions if a.dest == "command").choices
+    for name in ("analyze", "sweep", "tune"):
+        method = next(a for a in subs[name]._actions if a.dest == "method")
+        assert tuple(method.choices) == COST_METHODS
+
+
+# ---------------------------------------------------------------------------------------------
+# replay, experiment and sweep: each bad input refused before anything is computed or allocated,
+# with one line naming the option
+
+
+def refused(*argv):
+    """Run, check the bad-input promise, and return the one error line."""
+    code, out, err = run(*argv)
+    assert code == 2, (code, err)
+    assert out == ""
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("shaketable-lab: error: "), err
+    assert "Traceback" not in err and "warning" not in err
+    return lines[0]
+
+
+def test_replay_tiny_time_scale_refused_by_the_memory_budget(monkeypatch):
+    monkeypatch.setenv(_validate.MEMORY_ENV, "1G")
+    line = refused("replay", "--fs", "1000", "--record", "elcentro", "--time-scale", "1e-9")
+    assert "--time-scale" in line and "--fs" in line
+    assert "TiB" in line and "budget of 1 GiB" in line
+
+
+def test_replay_huge_time_scale_names_the_options_and_the_estimate():
+    line = refused("replay", "--fs", "1000", "--record", "elcentro", "--time-scale", "1e9")
+    assert "--fs" in line and "--time-scale" in line
+    assert "fs_hz" not in line and "time_scale" not in line
+    assert "3.12e+13 samples" in line and "TiB per signal" in line
+
+
+def test_replay_scale_beyond_a_km_command_refused():
+    line = refused("replay", "--fs", "1000", "--record", "elcentro", "--scale", "1e300")
+    assert "--scale" in line and "1 km" in line
+
+
+def test_replay_pga_beyond_range_refused():
+    line = refused("replay", "--fs", "1000", "--synthetic", "kanai-tajimi", "--pga", "1e300")
+    assert "--pga" in line and f"{MAX_PGA_G:g} g" in line
+
+
+def test_replay_tiny_stroke_refused():
+    line = refused("replay", "--fs", "1000", "--record", "elcentro", "--stroke", "1e-300",
+                   "--fit-stroke")
+    assert "--stroke" in line and "1e-09" in line
+
+
+def test_replay_tiny_scale_refused_not_reported_as_perfect():
+    line = refused("replay", "--fs", "1000", "--record", "elcentro", "--scale", "1e-300")
+    assert "--scale" in line and "1 nm" in line
+
+
+def test_experiment_f0_beyond_the_table_rate_names_f0_not_fs():
+    line = refused("experiment", "--mystery", "1", "--periods", "3", "--f0", "1e9")
+    assert "--f0" in line and "--fs" not in line
+
+
+def test_experiment_memory_message_names_no_fs():
+    line = refused("experiment", "--mystery", "1", "--periods", "1000000000")
+    assert "--periods" in line and "--fs" not in line and "fs_hz" not in line
+
+
+def test_experiment_non_whole_ratio_names_f0():
+    line = refused("experiment", "--mystery", "1", "--f0", "3000")
+    assert "--f0" in line and "--fs" not in line
+
+
+def test_sweep_manifest_nan_ff_refused_naming_row_and_column(tmp_path):
+    m = tmp_path / "m.csv"
+    m.write_text("file,ff\ngood.csv,nan\nepoch.csv,2\n")
+    line = refused("sweep", "--f0", "1", "--manifest", str(m))
+    assert "line 2" in line and "column 'ff'" in line and "nan" in line
+
+
+def test_sweep_ff_from_name_out_of_range(tmp_path):
+    big, good = tmp_path / "run_ff_1e300.csv", tmp_path / "run_ff_2.csv"
+    big.write_text(""), good.write_text("")
+    line = refused("sweep", "--f0", "1", "--ff-from-name", "run_ff_{ff}.csv", str(big), str(good))
+    assert "run_ff_1e300.csv" in line and "[0, 1e+09] A" in line and "1e+300 A" in line
+    digits = "5" * 200
+    with pytest.raises(ValueError, match="in the name") as info:
+        ff_from_name(f"run_ff_{digits}.csv", "run_ff_{ff}.csv")
+    assert len(str(info.value)) < 400  # the 200 digits are shortened, not echoed
+
+
+def test_sweep_manifest_folder_and_device(tmp_path):
+    line = refused("sweep", "--f0", "1", "--manifest", str(tmp_path))
+    assert "a folder" in line and "no such file" not in line
+    if os.path.exists("/dev/null"):
+        line = refused("sweep", "--f0", "1", "--manifest", "/dev/null")
+        assert "a device" in line

@@ -391,3 +391,16 @@ def test_tune_harmonics_is_read_as_a_number():
     assert got["harmonics"] == 3
     np.testing.assert_allclose(got["cost"], api.cost, rtol=1e-12)
     assert not np.allclose(api.cost, tune_feedforward(ff_max=6.0, periods=3).cost, rtol=1e-3)
+
+
+# ---------------------------------------------------------------------------------------------
+# simulate's text names the periods it evaluates
+
+
+def test_simulate_text_names_the_periods_it_evaluates():
+    import io
+
+    for periods, span in (("1", "over period 1:"), ("3", "over periods 2…3:")):
+        out = io.StringIO()
+        assert cli.main(["simulate", "--periods", periods], out=out, err=io.StringIO()) == 0
+        assert span in out.getvalue()

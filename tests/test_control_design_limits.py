@@ -8,7 +8,9 @@ the sample, stage ``K_f x'' = i``); its eigenvalues are the loop's poles.  The f
 ``X/R = C P_d / (1 + C P_d)`` is evaluated pointwise at ``z = e^{j 2π f / f_s}`` from the
 controller ``C(z)`` and the hold equivalent ``P_d(z)`` as complex numbers.
 
-* :func:`minimum_stable_sample_rate`: stable at the returned rate, unstable a hair below it, to
+* :func:`minimum_stable_sample_rate`: equal to a bisection on the transition matrix's spectral
+  radius, with and without a derivative filter (whose lag raises the limit); stable at the
+  returned rate, unstable a hair below it, to
   the stated 1e-6 relative (also where the search must first raise its upper end, and for a loop
   whose limit is far below 1 Hz); the unfiltered limit against the closed form of the Jury
   determinant; the message naming ``derivative_cutoff_hz`` when no rate below 1 GHz works.
@@ -338,3 +340,26 @@ def test_messages_name_the_parameter(call, message, name):
         call()
     assert info.value.parameters == (name,)
     assert re.match(message, info.value.render({}))
+
+
+# ---------------------------------------------------------------------------------------------
+# the stability limit against a bisection on the transition matrix
+
+
+def _limit(cutoff_hz=None):
+    lo, hi = (2.0 * cutoff_hz * 1.0001 if cutoff_hz else 10.0), 2000.0
+    assert _radius(PAPER_GAINS, hi, cutoff_hz) < 1 <= _radius(PAPER_GAINS, lo, cutoff_hz)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if _radius(PAPER_GAINS, mid, cutoff_hz) >= 1 else (lo, mid)
+    return hi
+
+
+@pytest.mark.parametrize("cutoff_hz", [None, 30.0, 50.0])
+def test_stability_limit_matches_the_transition_matrix(cutoff_hz):
+    ours = _limit(cutoff_hz)
+    assert minimum_stable_sample_rate(derivative_cutoff_hz=cutoff_hz) == pytest.approx(ours, rel=1e-5)
+
+
+def test_derivative_filter_moves_the_stability_limit():
+    assert _limit(50.0) > 1.01 * _limit(None)  # the filter's lag costs stability margin

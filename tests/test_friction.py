@@ -1,10 +1,17 @@
-"""None"""
+"""The friction laws of :mod:`shaketable_lab.friction`: their forces, defaults and messages.
+
+``Viscous()`` is F_c = 2 A, b = 5 A·s/m; a negative or NaN ``static_a`` is refused under that
+name; :meth:`LuGre.level` and :meth:`LuGre.dynamic_force` are computed in double precision
+whatever the input's float type (single-precision velocities give exactly the result of the
+same values in double precision).
+"""
 
 
 import numpy as np
 import pytest
 
-from shaketable_lab.friction import Coulomb, Friction, NoFriction, Stribeck, Viscous
+from shaketable_lab._validate import ParameterError
+from shaketable_lab.friction import Coulomb, Friction, LuGre, NoFriction, Stribeck, Viscous
 
 
 def test_coulomb_is_sign_law():
@@ -78,3 +85,53 @@ def test_friction_scaled_negative_factor_names_factor(law):
         law.scaled(-1.5)
     assert str(info.value) == "factor must be >= 0, got -1.5"
     assert info.value.parameters == ("factor",)
+
+
+# ---------------------------------------------------------------------------------------------
+# Viscous's defaults; the static level named
+
+
+def test_viscous_defaults_are_2_a_and_5_a_s_per_m():
+    """``Viscous()`` is ``Viscous(2.0, 5.0)``: F_c = F_s = 2 A, b = 5 A·s/m."""
+    f = Viscous()
+    assert (f.coulomb_a, f.static_a, f.viscous_a_s_per_m) == (2.0, 2.0, 5.0)
+    assert f.kernel_parameters() == Viscous(2.0, 5.0).kernel_parameters()
+    # F = F_c sgn(v) + b v at ±0.1 m/s
+    assert f.force([-0.1, 0.1]).tolist() == [-2.0 - 5.0 * 0.1, 2.0 + 5.0 * 0.1]
+
+
+@pytest.mark.parametrize("static_a, message", [
+    (-1.0, "static_a must be >= 0, got -1"),
+    (float("nan"), "static_a must be a finite real number, got nan"),
+])
+def test_friction_static_level_errors_name_static_a(static_a, message):
+    with pytest.raises(ParameterError) as info:
+        Stribeck(coulomb_a=0.0, static_a=static_a)
+    assert str(info.value) == message
+    assert info.value.parameters == ("static_a",)
+
+
+# ---------------------------------------------------------------------------------------------
+# LuGre's level and dynamic force in double precision
+
+
+V32 = np.array([-0.05, -1e-3, 3e-4, 0.0123, 0.2], dtype=np.float32)
+
+
+Z = np.array([-1e-5, 2e-6, 3e-6, 7e-6, 1e-5])
+
+
+def test_lugre_level_is_computed_in_double_precision():
+    """float32 velocities: a float64 result, bit for bit that of the same values as float64."""
+    f = LuGre()
+    out = f.level(V32)
+    assert out.dtype == np.float64
+    assert out.tobytes() == f.level(V32.astype(np.float64)).tobytes()
+
+
+def test_lugre_dynamic_force_is_computed_in_double_precision():
+    """float32 velocities give exactly the float64 result (σ0|v| and σ2 v not rounded to float32)."""
+    f = LuGre(viscous_a_s_per_m=0.7)
+    out = f.dynamic_force(V32, Z)
+    assert out.dtype == np.float64
+    assert out.tobytes() == f.dynamic_force(V32.astype(np.float64), Z).tobytes()

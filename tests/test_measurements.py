@@ -591,3 +591,66 @@ def test_a_sweep_whose_cost_does_not_depend_on_ff_says_so():
     same = _motion_records(4, moving=True)
     with pytest.raises(ValueError, match="the cost is the same at every FF"):
         tune_from_records([same] * 4, [0.0, 1.0, 2.0, 3.0], f0_hz=1.0)
+
+
+# ---------------------------------------------------------------------------------------------
+# FF values out of range in a manifest or given to tune_from_records
+
+
+@pytest.mark.parametrize("value", ["-1", "inf", "2e9"])
+def test_read_manifest_out_of_range_ff(tmp_path, value):
+    m = tmp_path / "m.csv"
+    m.write_text(f"file,ff\na.csv,1\nb.csv,{value}\n")
+    with pytest.raises(ValueError, match="line 3, column 'ff'"):
+        read_manifest(m)
+
+
+def test_tune_from_records_refuses_non_finite_ff():
+    with pytest.raises(ValueError, match=r"ff_values\[1\]"):
+        tune_from_records([object(), object()], [1.0, float("nan")], f0_hz=1.0)
+
+
+def _gap_file(tmp_path, gap_s, name="gap.csv"):
+    """A 10 s, 1 kHz record of a 1 Hz reference and a tracking stage, with gap_s missing from 4 s."""
+    t = np.arange(10_000) / 1000.0
+    r = 0.02 * np.sin(2 * np.pi * t)
+    y = 0.98 * r + 2e-4 * np.sin(6 * np.pi * t)
+    keep = (t < 4.0) | (t >= 4.0 + gap_s - 1e-9)
+    path = tmp_path / name
+    path.write_text("t,r,y\n" + "".join(f"{a:.3f},{float(b)!r},{float(c)!r}\n"
+                                        for a, b, c in zip(t[keep], r[keep], y[keep])))
+    return path, int(round(gap_s * 1000))
+
+
+def test_a_filled_gap_longer_than_max_gap_is_refused_and_a_short_one_reported(tmp_path):
+    """A 2 s gap bridged by a straight line left |Y_k| 18-20 % low with no warning."""
+    long_gap, _ = _gap_file(tmp_path, 2.0)
+    code, out, err = run("analyze", long_gap, "--f0", "1", "--fill-gaps", "interpolate")
+    assert code == 2 and "longest gap filled by interpolation is 2000 samples" in err
+    assert "beyond --max-gap = 0.01 periods" in err
+    short, _ = _gap_file(tmp_path, 0.005, "short.csv")  # 5 samples: 0.5 % of a period
+    code, out, err = run("analyze", short, "--f0", "1", "--fill-gaps", "interpolate", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["timing"]["gaps_filled"] == 5 and d["timing"]["longest_gap_samples"] == 5
+    assert d["harmonics"][0]["amplitude"] == pytest.approx(0.98 * 0.02, rel=1e-3)
+
+
+def test_a_distorted_input_names_the_filled_gap_not_a_wrong_f0(tmp_path):
+    """The filled 2 s gap made the input 53 % off its sine and f0_mismatch advised --f0 1.00003."""
+    path, _ = _gap_file(tmp_path, 2.0)
+    code, out, err = run("analyze", path, "--f0", "1", "--fill-gaps", "interpolate",
+                         "--max-gap", "3", "--json")
+    kinds = [w["kind"] for w in json.loads(out)["warnings"]]
+    assert code == 0 and "input_not_sinusoid" in kinds and "f0_mismatch" not in kinds
+    assert "2000 of its samples were filled by interpolation" in err
+
+
+def test_without_a_current_limit_a_clean_record_has_no_saturation_warning(tmp_path):
+    """max|i| was taken as the limit, so every clean record "sat at the limit" in a few samples."""
+    t, r, y = signals()
+    i = 3.0 * np.cos(2 * np.pi * F0 * t)
+    path = _record(tmp_path, t, {"r": r, "y": y, "i": i})
+    code, out, _ = run("analyze", path, "--f0", F0, "--current", "i", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["warnings"] == [] and d["saturation_fraction"] is None
+    assert run("analyze", path, "--f0", F0, "--current", "nope")[0] == 2  # a wrong name still fails

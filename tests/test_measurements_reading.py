@@ -262,3 +262,16 @@ def test_drop_takes_a_list_of_names_not_a_string(tmp_path, drop):
         read_measurement(path, drop=drop)
     assert not isinstance(info.value, ValueError)
     assert list(read_measurement(path, drop=["x"]).columns) == ["y", "z"]
+
+
+def test_read_measurement_names_a_bad_path_and_jitter_limit(tmp_path):
+    """``read_measurement(None)`` said "None: no such file"; a negative jitter_limit "time
+    stamps must be uniform"."""
+    with pytest.raises(TypeError, match="path must be a file name"):
+        read_measurement(None)
+    path = tmp_path / "m.csv"
+    path.write_text("t,r,y\n" + "".join(f"{k / 1000},{k},{k}\n" for k in range(50)))
+    with pytest.raises(ValueError, match="jitter_limit must be >= 0|jitter_limit must be"):
+        read_measurement(path, jitter_limit=-0.01)
+    with pytest.raises(ValueError, match=r"jitter_limit must be at most 0.5 \(half a sample"):
+        read_measurement(path, jitter_limit=0.9)

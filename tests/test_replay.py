@@ -3,10 +3,12 @@
 import numpy as np
 import pytest
 
-from shaketable_lab import PAPER_PLANT, Coulomb, Stribeck
-from shaketable_lab.earthquakes import (DEFAULT_STROKE_M, CommandLimits, compare_controllers,
-                                        ilc_update, replay, table_command)
-from shaketable_lab.earthquakes.ground_motion import G, el_centro_1940, kanai_tajimi
+from shaketable_lab import PAPER_PLANT, Coulomb, Stribeck, _validate
+from shaketable_lab.earthquakes import (DEFAULT_STROKE_M, MAX_COMMAND_M, MIN_COMMAND_M,
+                                        CommandLimits, compare_controllers, ilc_update, replay,
+                                        table_command)
+from shaketable_lab.earthquakes.ground_motion import (MAX_PGA_G, G, el_centro_1940,
+                                                      kanai_tajimi)
 
 
 @pytest.fixture(scope="module")
@@ -187,3 +189,30 @@ def test_the_clipped_fraction_is_the_share_of_samples_at_the_limit():
     at_limit = float(np.mean(np.abs(res.i_a) >= 3.0 * (1 - 1e-12)))
     assert res.current_clipped_fraction == pytest.approx(at_limit, abs=1.0 / res.i_a.size)
     assert res.current_clipped_fraction > 0 and res.metrics()["peak_current_a"] == pytest.approx(3.0)
+
+
+# ---------------------------------------------------------------------------------------------
+# the command's ranges in the library, each named
+
+
+def test_table_command_tiny_time_scale_names_time_scale(monkeypatch):
+    monkeypatch.setenv(_validate.MEMORY_ENV, "1G")
+    with pytest.raises(ValueError, match="memory") as info:
+        table_command(el_centro_1940(), fs_hz=1000.0, time_scale=1e-9)
+    assert info.value.parameters[0] == "time_scale"
+
+
+def test_library_scale_and_pga_ranges():
+    with pytest.raises(ValueError) as info:
+        table_command(el_centro_1940(), fs_hz=1000.0, scale=1e300)
+    assert info.value.parameters == ("scale",)
+    with pytest.raises(ValueError, match="pga_g"):
+        kanai_tajimi(pga_g=1e300)
+    assert kanai_tajimi(pga_g=MAX_PGA_G, duration_s=2.0).pga_g == pytest.approx(MAX_PGA_G)
+
+
+def test_stroke_range_in_the_library():
+    for bad in (1e-300, MIN_COMMAND_M / 2, MAX_COMMAND_M * 2):
+        with pytest.raises(ValueError, match="stroke_m"):
+            CommandLimits(stroke_m=bad)
+    assert CommandLimits(stroke_m=MIN_COMMAND_M).stroke_m == MIN_COMMAND_M

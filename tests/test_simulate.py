@@ -1,5 +1,16 @@
-"""The simulator: exactness against an independent solver, sticking, determinism, batch, validation."""
+"""The simulator: exactness against an independent solver, sticking, determinism, batch, validation.
 
+Also: the peak and RMS errors in per cent of the amplitude A (not of 2A); the linear loop
+stable just above the computed limit; the default ``stribeck_substeps`` is 20 (bit for bit);
+``plant``, ``encoder_resolution_m``, ``limits`` and ``lugre_substeps`` reach a batch's runs (the
+batch row equals :func:`simulate`'s run with the same keyword, bit for bit, and differs from the
+run without it).  The argument checks are in ``test_simulate_arguments.py``, the memory and work
+budgets in ``test_budgets.py``.
+"""
+
+
+import dataclasses
+import re
 
 import numpy as np
 import pytest
@@ -9,7 +20,9 @@ from shaketable_lab import (PAPER_GAINS, Coulomb, NoFriction, SampledReference, 
                             simulate, simulate_batch)
 from shaketable_lab.friction import Coulomb, LuGre, Stribeck, Viscous
 from shaketable_lab.model.control_design import closed_loop_transfer_function
+from shaketable_lab.model.plant import PAPER_PLANT
 from shaketable_lab.model.sampled_loop import minimum_stable_sample_rate
+from shaketable_lab.model.tables import TableLimits
 from shaketable_lab.simulation import lugre_substeps_per_sample, simulate
 from shaketable_lab.simulation.signals import SampledReference
 
@@ -518,3 +531,78 @@ def test_viscous_runs_match_an_independent_solution_from_tiny_to_stiff_b(visc):
     x_ref, _, _ = sampled_loop(run.t.size, fs=fs, F_c=1.0, F_s=1.0, v_s=1.0, b=visc, FF=0.5,
                                f0=1.0, A=0.1, K_f=g.K_f, K_P=g.K_P, K_D=g.K_D)
     assert np.max(np.abs(run.x - x_ref)) < 1e-12
+
+
+# ---------------------------------------------------------------------------------------------
+# the tracking error in per cent of the amplitude; stable just above the limit
+
+
+def test_error_percentages_are_of_the_amplitude():
+    res = simulate(friction=Coulomb(2.0), amplitude_m=0.05, periods=3)
+    P = res.samples_per_period()
+    err = res.r[P:] - res.x[P:]
+    m = res.metrics()
+    assert m.max_error_m == pytest.approx(np.max(np.abs(err)), rel=1e-12)
+    assert m.max_error_percent == pytest.approx(100 * np.max(np.abs(err)) / 0.05, rel=1e-12)
+    assert m.rms_error_percent == pytest.approx(100 * np.sqrt(np.mean(err**2)) / 0.05, rel=1e-12)
+
+
+def test_linear_loop_is_stable_just_above_the_limit():
+    fs = 1.05 * minimum_stable_sample_rate()
+    res = simulate(friction=NoFriction(), fs_hz=round(fs), periods=3)
+    assert np.all(np.isfinite(res.x)) and np.max(np.abs(res.x)) < 0.2
+
+
+# ---------------------------------------------------------------------------------------------
+# defaults and the keywords simulate_batch passes on to the run
+
+
+SHORT = {"periods": 1, "fs_hz": 1000.0}  # one 1 Hz period at 1 kHz: 1000 samples
+
+
+def test_simulate_default_stribeck_substeps_is_20():
+    """The default sub-step count of the Stribeck law is 20: same run, bit for bit."""
+    friction = Stribeck(2.0, 3.0)
+    default = simulate(friction=friction, **SHORT)
+    assert default.x.tobytes() == simulate(friction=friction, stribeck_substeps=20, **SHORT).x.tobytes()
+    assert default.x.tobytes() != simulate(friction=friction, stribeck_substeps=21, **SHORT).x.tobytes()
+
+
+def _same_run(batch_kwargs, store="x"):
+    """The batch's only row and :func:`simulate`'s run with the same keywords."""
+    batch = simulate_batch(0.0, store=(store,), **SHORT, **batch_kwargs)
+    single = simulate(ff_gain=0.0, **SHORT, **batch_kwargs)
+    return getattr(batch, store)[0], getattr(single, store), batch
+
+
+def test_simulate_batch_uses_the_plant_given():
+    heavy = dataclasses.replace(PAPER_PLANT, total_mass_kg=30.0)
+    row, single, batch = _same_run({"plant": heavy})
+    assert batch.settings.plant == heavy
+    assert row.tobytes() == single.tobytes()
+    assert row.tobytes() != simulate_batch(0.0, store=("x",), **SHORT).x[0].tobytes()
+
+
+def test_simulate_batch_uses_the_encoder_resolution_given():
+    """The measured position is quantised to the encoder's step (here 10 µm)."""
+    row, single, batch = _same_run({"encoder_resolution_m": 1e-5}, store="y")
+    assert batch.settings.encoder_resolution_m == 1e-5
+    assert row.tobytes() == single.tobytes()
+    np.testing.assert_allclose(row / 1e-5, np.round(row / 1e-5), rtol=0, atol=1e-6)
+
+
+def test_simulate_batch_checks_the_limits_given():
+    """A 0.1 m reference on a ±0.05 m stroke is refused, as by :func:`simulate`."""
+    limits = TableLimits(stroke_m=0.05, name="a short table")
+    message = "reference position peak 0.1 m exceeds the stroke ±0.05 m of a short table"
+    with pytest.raises(ValueError, match="^" + re.escape(message) + "$"):
+        simulate(limits=limits, **SHORT)
+    with pytest.raises(ValueError, match="^" + re.escape(message) + "$"):
+        simulate_batch(0.0, limits=limits, **SHORT)
+
+
+def test_simulate_batch_uses_the_lugre_substeps_given():
+    row, single, _ = _same_run({"friction": LuGre(), "lugre_substeps": 3})
+    assert row.tobytes() == single.tobytes()
+    automatic = simulate_batch(0.0, friction=LuGre(), store=("x",), **SHORT).x[0]
+    assert row.tobytes() != automatic.tobytes()

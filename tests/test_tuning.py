@@ -1,15 +1,32 @@
-"""Eq. 7 and the FF search: fidelity, the zero band, robust alternatives, weaknesses."""
+"""Eq. 7 and the FF search: fidelity, the zero band, robust alternatives, weaknesses.
 
+The costs are also checked against numbers worked out in the test from known inputs, not
+against the code's own output: on a record with known harmonic amplitudes Eq. 7 is the mean of
+the significant relative harmonics, the fixed-set sum their sum, the distortion the root of
+their squares; a stage that does not move has an infinite cost; the zero-cost band is the widest
+in FF (ties to the lower band), NaN is "not computed yet" and a complex grid is refused.  And the
+contracts of the studies: the order of :meth:`SeedStudy.set_counts` (most frequent first, ties
+by set); :func:`significance_across_seeds` refusing each option it sets and recording the gain
+as a float; :func:`predicted_band_half_width` using the gains it is given (recomputed from the
+formula in the test); :func:`feedforward_residual` on a run whose feedforward takes its sign
+from the measured position; :func:`hosidf_cost`'s ``max_harmonic`` messages and its float for
+one record.
+"""
+
+
+import math
 
 import numpy as np
 import pytest
 
 from shaketable_lab import Coulomb, simulate, theory
 from shaketable_lab.friction import Coulomb
-from shaketable_lab.hosidf import analyze_simulation
+from shaketable_lab.hosidf import analyze_harmonics, analyze_simulation, check_fundamental
+from shaketable_lab.model.control_design import PAPER_GAINS, design_pd
 from shaketable_lab.simulation import simulate_batch
-from shaketable_lab.tuning import (cost_across_seeds, cost_weakness_examples, optimum_by_method,
-                                   tune_feedforward, zero_cost_band)
+from shaketable_lab.tuning import (SeedStudy, cost_across_seeds, cost_weakness_examples,
+                                   feedforward_residual, hosidf_cost, optimum_by_method,
+                                   predicted_band_half_width, tune_feedforward, zero_cost_band)
 from shaketable_lab.tuning.explanations import cost_shape_rows
 from shaketable_lab.tuning.search import batch_costs, tune_feedforward
 from shaketable_lab.tuning.weaknesses import optimum_by_method, significance_across_seeds
@@ -240,3 +257,211 @@ def test_significance_across_seeds_uses_each_seed():
         np.testing.assert_allclose(s.threshold_m[i], np.sqrt(a.threshold * a.variance[0]),
                                    rtol=1e-12, atol=0)
     assert not np.allclose(s.amplitude_m[0], s.amplitude_m[1], rtol=1e-9, atol=0)
+
+
+# ---------------------------------------------------------------------------------------------
+# costs on a record with known harmonic amplitudes, worked out here
+
+
+FS, F0, PERIODS = 1000.0, 1.0, 9
+
+
+U, A3, A5 = 0.1, 1e-3, 4e-4  # input amplitude (m) and the two harmonics of the output (m)
+
+
+def _record(u_amp=U, a3=A3, a5=A5, dc=0.0, noise=1e-7, seed=11):
+    t = np.arange(int(PERIODS * FS / F0)) / FS
+    w = 2 * np.pi * F0
+    u = u_amp * np.sin(w * t)
+    g = np.random.default_rng(seed)
+    y = (dc + u + a3 * np.sin(3 * w * t + 0.4) + a5 * np.sin(5 * w * t - 1.1)
+         + g.uniform(-noise, noise, t.size))
+    return u, y
+
+
+@pytest.fixture(scope="module")
+def analysis():
+    u, y = _record()
+    return analyze_harmonics(u, y, fs_hz=FS, f0_hz=F0, eta=0.999)
+
+
+def test_only_the_two_harmonics_are_significant(analysis):
+    assert np.flatnonzero(analysis.significant).tolist() == [1, 3, 5]
+
+
+def test_paper_cost_is_the_mean_of_the_significant_relative_harmonics(analysis):
+    assert hosidf_cost(analysis, method="paper") == pytest.approx((A3 + A5) / U / 2, rel=1e-4)
+
+
+def test_sum_cost_is_the_sum_not_the_mean(analysis):
+    # k = 2…10: the two harmonics plus seven bins of noise (each below 1e-5 of U)
+    assert hosidf_cost(analysis, method="sum") == pytest.approx((A3 + A5) / U, rel=1e-3)
+
+
+def test_distortion_cost_is_the_root_of_the_squares(analysis):
+    assert hosidf_cost(analysis, method="distortion") == pytest.approx(
+        math.hypot(A3, A5) / U, rel=1e-3)
+
+
+# ---------------------------------------------------------------------------------------------
+# hosidf_cost
+
+
+@pytest.fixture(scope="module")
+def one_record():
+    """|Y_3|/|Y_1| = 1 %, K = 10."""
+    t = np.arange(5000) / 1000.0
+    r = 0.1 * np.sin(2 * np.pi * t)
+    return analyze_harmonics(r, r + 1e-3 * np.sin(6 * np.pi * t), fs_hz=1000.0, f0_hz=1.0)
+
+
+@pytest.mark.parametrize("max_harmonic, message", [
+    (1, "max_harmonic must be a whole number >= 2, got 1"),
+    (11, "max_harmonic must be <= the analysed K = 10, got 11"),
+])
+def test_hosidf_cost_names_max_harmonic(one_record, max_harmonic, message):
+    with pytest.raises(ValueError) as info:
+        hosidf_cost(one_record, max_harmonic=max_harmonic)
+    assert str(info.value) == message
+
+
+def test_hosidf_cost_of_one_record_is_a_float(one_record):
+    for method in ("paper", "sum", "distortion"):
+        cost = hosidf_cost(one_record, method=method)
+        assert type(cost) is float and cost == pytest.approx(0.01, rel=1e-9)
+
+
+# ---------------------------------------------------------------------------------------------
+# a stage that does not move has an infinite cost
+
+
+def test_api_tune_refuses_a_stuck_table_and_hosidf_cost_is_inf():
+    with pytest.raises(ValueError, match="does not move"):
+        tune_feedforward(friction=Coulomb(1e6), periods=3, coarse_points=3, refine_levels=0)
+    run = simulate(friction=Coulomb(1e6), periods=3)
+    with pytest.raises(ValueError, match="y has no fundamental at f0 = 1 Hz"):
+        analyze_simulation(run)  # the API refuses by default, as the command line does
+    stuck = analyze_simulation(run, require_fundamental=False)
+    assert not stuck.fundamental_detected
+    assert hosidf_cost(stuck) == np.inf and hosidf_cost(stuck, method="sum") == np.inf
+    with pytest.raises(ValueError, match="has no fundamental"):
+        check_fundamental(stuck)
+    moving = analyze_simulation(simulate(periods=3))
+    assert moving.fundamental_detected and np.isfinite(hosidf_cost(moving))
+    check_fundamental(moving, reference_ratio=1e-3)
+
+
+def test_batch_rows_without_motion_have_infinite_cost():
+    b = simulate_batch([0.0, 2.0], friction=[Coulomb(1e6), Coulomb(2.0)], periods=3,
+                       store=("y",))
+    with pytest.raises(ValueError, match=r"y\[0\] \(1 of 2 records\) has no fundamental"):
+        analyze_simulation(b)
+    j = hosidf_cost(analyze_simulation(b, require_fundamental=False))
+    assert j[0] == np.inf and np.isfinite(j[1])
+
+
+# ---------------------------------------------------------------------------------------------
+# zero_cost_band
+
+
+@pytest.mark.parametrize("cost, band", [
+    ([0.3, 0.0, 0.0, 0.2, 0.0, 0.0, 0.0, 0.1], (4.0, 6.0)),  # the wider band wins
+    ([0.0, 0.0, 0.5, 0.0, 0.0, 0.5, 0.5, 0.5], (0.0, 1.0)),  # a tie goes to the lower band
+    ([0.5, 0.0, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5], (1.0, 1.0)),  # one zero point is a band
+    ([0.5, 0.1, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5], None),
+])
+def test_zero_cost_band(cost, band):
+    assert zero_cost_band(np.arange(8.0), cost) == band
+
+
+def test_zero_cost_band_is_widest_in_ff_not_in_points():
+    ff = [0.0, 0.1, 0.2, 0.3, 1.0, 3.0]
+    cost = [0.0, 0.0, 0.0, 0.5, 0.0, 0.0]  # three points over 0.2 A against two over 2 A
+    assert zero_cost_band(ff, cost) == (1.0, 3.0)
+
+
+def test_zero_cost_band_refuses_a_complex_grid():
+    assert zero_cost_band([0, 1, 2], [0.5, 0.0, 0.0]) == (1.0, 2.0)
+    with pytest.raises(TypeError, match="^ff_grid must be an array of real numbers"):
+        zero_cost_band([0.0, 1.0 + 0.5j, 2.0], [0.5, 0.0, 0.0])
+    with pytest.raises(TypeError, match="^cost must be an array of real numbers"):
+        zero_cost_band([0.0, 1.0, 2.0], ["0", "0", "1"])
+
+
+def test_zero_cost_band_takes_nan_as_not_yet_computed():
+    """The lab's curve holds NaN where a point is not computed yet: not zero, not refused."""
+    assert zero_cost_band([0.0, 1.0, 2.0, 3.0], [math.nan, 0.0, 0.0, math.nan]) == (1.0, 2.0)
+
+
+# ---------------------------------------------------------------------------------------------
+# SeedStudy and significance_across_seeds
+
+
+def _study(significant):
+    n = len(significant)
+    return SeedStudy(1.0, tuple(range(n)), np.zeros(n), tuple(significant),
+                     np.zeros((n, 11)), np.ones((n, 11)))
+
+
+def test_set_counts_puts_the_most_frequent_set_first():
+    """The set seen first is not the most frequent one: the order is by count, not by arrival."""
+    study = _study([(3,), (3, 5), (3, 5), (), (3, 5), ()])
+    counts = study.set_counts()
+    assert list(counts.items()) == [((3, 5), 3), ((), 2), ((3,), 1)]
+    assert study.most_common_set() == ((3, 5), 3)
+
+
+def test_set_counts_breaks_ties_by_the_set():
+    study = _study([(5, 7), (3,), (3, 9), (3,), (5, 7)])
+    assert list(study.set_counts().items()) == [((3,), 2), ((5, 7), 2), ((3, 9), 1)]
+
+
+@pytest.mark.parametrize("option", [{"ff_gains": [1.0]}, {"store": ("y",)}, {"seed": 3}])
+def test_significance_across_seeds_refuses_each_option_it_sets(option):
+    """Each of ff_gains, store and seed alone is refused with the function's own message."""
+    with pytest.raises(ValueError) as info:
+        significance_across_seeds(2.0, seeds=[0], **option)
+    assert str(info.value) == "significance_across_seeds sets ff_gains, store and seed itself"
+
+
+def test_significance_across_seeds_records_the_gain_and_seeds():
+    study = significance_across_seeds(2, seeds=np.array([4]), noise_m=1e-5, periods=3)
+    assert type(study.ff_gain) is float and study.ff_gain == 2.0
+    assert study.seeds == (4,) and type(study.seeds[0]) is int
+    assert study.cost.shape == (1,) and study.amplitude_m.shape == (1, 11)
+
+
+# ---------------------------------------------------------------------------------------------
+# predicted_band_half_width and feedforward_residual
+
+
+def test_predicted_band_half_width_uses_the_given_gains():
+    """h_k = sqrt(F^eta var_k) pi k / (4 |P_s(j k w0)|), P_s = 1/(K_f s^2 + K_D s + K_P) of *these* gains."""
+    gains = design_pd(zeta=1.0, f_n_hz=25.0)
+    a = analyze_simulation(simulate(ff_gain=2.0, noise_m=1e-5, seed=2019, periods=3, gains=gains))
+    pred = predicted_band_half_width(a, gains=gains)
+    k = np.arange(11)
+    s = 2j * np.pi * k * a.f0_hz
+    Ps = np.abs(1.0 / (gains.K_f * s**2 + gains.K_D * s + gains.K_P))
+    h = np.sqrt(a.threshold * a.variance) * np.pi * k / (4.0 * Ps)
+    odd = [3, 5, 7, 9]
+    np.testing.assert_allclose(pred.per_harmonic_a[odd], h[odd], rtol=1e-12)
+    assert np.isnan(pred.per_harmonic_a[[0, 1, 2, 4, 6, 8, 10]]).all()
+    j = odd[int(np.argmin(h[odd]))]
+    assert pred.binding_harmonic == j and pred.half_width_a == pytest.approx(h[j], rel=1e-12)
+    # the paper's gains would give another band: the gains argument matters here
+    other = predicted_band_half_width(a, gains=PAPER_GAINS)
+    assert not np.allclose(other.per_harmonic_a[odd], h[odd], rtol=0.05)
+
+
+def test_feedforward_residual_with_the_measured_sign():
+    """With ``ff_sign="measured"`` the mismatch uses the sign of the measured velocity.
+
+    At FF = F_c the recovered mismatch then explains the measured odd harmonics to 1 %
+    (taking the reference's sign instead would be off by 2–14 %).
+    """
+    run = simulate(ff_gain=2.0, periods=3, ff_sign="measured", noise_m=1e-5, seed=4)
+    res = feedforward_residual(run)
+    odd = [3, 5, 7]
+    np.testing.assert_allclose(res.predicted_m[odd], res.measured_m[odd], rtol=0.01)
+    assert res.mismatch_a.shape == run.t.shape and res.mismatch_a[0] == 0.0

@@ -1,11 +1,24 @@
-"""The FF search's steps alone: coarse grid, refinement interval and points, FF*, the batch costs."""
+"""The FF search's steps alone: coarse grid, refinement interval and points, FF*, the batch costs.
+
+Also: :func:`choose_optimum` refusing complex values, digit strings, None and NaN (inf is a run
+without motion); the search keeping the left neighbour of the best coarse point and leaving out
+the gains where the stage sticks; :func:`tune_feedforward`'s exact messages, before any run
+(``ff_min``, ``ff_max``, ``refine_points``, the options it sets itself, ``periods`` too short for
+``skip_periods``, ``progress``, the memory estimate of the coarse batch, a stage that never
+moves), its default ``refine_levels`` (seen in the planned run count given to ``progress``),
+``floor_ratio`` reaching the costs, and ``periods`` playing no part with a sampled reference.
+"""
+
+import math
+import sys
 
 import numpy as np
 import pytest
 
 import shaketable_lab.tuning.search as search
-from shaketable_lab import Coulomb, simulate
+from shaketable_lab import Coulomb, SampledReference, simulate
 from shaketable_lab.hosidf import MIN_MOTION_RATIO, analyze_simulation
+from shaketable_lab.simulation import MAX_CURRENT_A
 from shaketable_lab.tuning import hosidf_cost, tune_feedforward
 from shaketable_lab.tuning.search import (batch_costs, choose_optimum, coarse_grid,
                                           refinement_interval, refinement_points)
@@ -156,3 +169,176 @@ def test_tuning_refuses_when_the_noise_hides_every_harmonic():
     err = io.StringIO()
     assert main(["tune", "--noise", "1", "--periods", "4"], out=io.StringIO(), err=err) == 2
     assert "(lower --noise, or analyse more --periods)" in err.getvalue()
+
+
+# ---------------------------------------------------------------------------------------------
+# choose_optimum
+
+
+def test_choose_optimum_refuses_complex_values():
+    """FF and J are real: a complex grid, or complex costs without a zero-cost band, are a
+    TypeError naming the argument, not ordered as complex numbers (the rule of
+    ``shaketable_lab._validate``)."""
+    grid = [0.0, 1.0, 2.0, 3.0]
+    assert choose_optimum(grid, [0.5, 0.1, 0.2, 0.4]) == (1.0, None)
+    with pytest.raises(TypeError, match="^ff_grid must be an array of real numbers"):
+        choose_optimum([0.0, 1.0 + 0.5j, 2.0, 3.0], [0.5, 0.1, 0.2, 0.4])
+    with pytest.raises(TypeError, match="^cost must be an array of real numbers"):
+        choose_optimum(grid, [0.5 + 0j, 0.1 + 0j, 0.2 + 0j, 0.4 + 0j])
+    with pytest.raises(TypeError, match="^cost must be an array of real numbers"):
+        choose_optimum(grid, [0.5 + 0j, 0.0 + 0j, 0.0 + 0j, 0.4 + 0j])  # with a band, too
+
+
+@pytest.mark.parametrize("cost, error, message", [
+    (["9", "10", "11", "12"], TypeError, "cost must be an array of real numbers, got an array of dtype <U2"),
+    ([None, 1.0, 2.0, 3.0], TypeError, "cost must be an array of real numbers, got an array of dtype object"),
+    ([0.5, float("nan"), 0.2, 0.4], ValueError, "cost must not contain NaN (inf marks a run without motion)"),
+    ([0.5, 0.1, 0.2], ValueError, "ff_grid and cost must be 1-D and of one length, got shapes (4,) and (3,)"),
+], ids=["digit strings", "None", "NaN", "shorter"])
+def test_choose_optimum_reads_no_strings_none_or_nan_as_costs(cost, error, message):
+    """Digit strings were once read as numbers and None as NaN, which argmin then picked."""
+    with pytest.raises(error) as info:
+        choose_optimum([0.0, 1.0, 2.0, 3.0], cost)
+    assert str(info.value) == message
+
+
+def test_choose_optimum_takes_an_infinite_cost_as_a_run_without_motion():
+    assert choose_optimum([0.0, 1.0, 2.0], [math.inf, 0.2, 0.1]) == (2.0, None)
+
+
+# ---------------------------------------------------------------------------------------------
+# the search
+
+
+def test_search_keeps_the_left_neighbour_of_the_best_coarse_point():
+    # F_c = 1.7 A on a 1 A coarse grid: the best coarse point is 2 A, the optimum lies left of it
+    res = tune_feedforward(friction=Coulomb(1.7), ff_max=6.0, coarse_points=7, refine_levels=2,
+                           refine_points=11, periods=3)
+    assert abs(res.ff_opt - 1.7) <= 0.02  # the last grid's spacing is 0.04 A
+    assert np.any((res.ff_grid > 1.0) & (res.ff_grid < 2.0))
+
+
+def test_tune_leaves_out_the_gains_where_the_stage_sticks():
+    # PD alone gives at most about 470 A against 600 A of friction: stuck at FF = 0 and 200 A
+    # only the gains that move the stage count, and FF* = F_c as for any Coulomb level
+    res = tune_feedforward(friction=Coulomb(600.0), ff_max=1200.0, periods=3, coarse_points=7,
+                           refine_levels=0)
+    stuck = res.ff_grid[~np.isfinite(res.cost)]
+    assert 0.0 in stuck and not np.isfinite(res.cost_uncompensated)
+    assert res.ff_opt == pytest.approx(600.0) and np.isfinite(res.cost_opt)
+    d = res.as_dict()
+    assert d["cost_uncompensated"] == np.inf  # JSON prints it as null (the CLI's _jsonable)
+
+
+# ---------------------------------------------------------------------------------------------
+# tune_feedforward's option checks, before any run
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"ff_min": -1.0}, "ff_min must be >= 0, got -1"),
+    ({"ff_max": 2 * MAX_CURRENT_A},
+     "ff_max must be at most 1e+09 A (the model's current range), got 2000000000 A"),
+    ({"refine_points": 2}, "refine_points must be a whole number >= 3, got 2"),
+    ({"ff_gains": [1.0]}, "tune_feedforward chooses ff_gains and store itself"),
+    ({"store": ("y",)}, "tune_feedforward chooses ff_gains and store itself"),
+    # the simulator's default of 10 periods, against 9 skipped + 2 analysed
+    ({"skip_periods": 9}, "periods = 10 is too short to tune: the analysis drops 9 transient "
+                          "period(s) and needs 2 more; use periods >= 11"),
+])
+def test_tune_feedforward_names_the_bad_bound(options, message):
+    """Refused before any run, with the parameter's name and (for ff_max) why it is limited."""
+    assert MAX_CURRENT_A == 1e9
+    with pytest.raises(ValueError) as info:
+        tune_feedforward(**options)
+    assert str(info.value) == message
+
+
+def test_tune_feedforward_refuses_a_coarse_batch_beyond_the_memory_budget(monkeypatch):
+    """31 + 1 rows of 10 periods of fs/f0 = 5000 samples: 8 B · 50000 · (9 + 32) · 2 = 31.3 MiB."""
+    monkeypatch.setenv("SHAKETABLE_LAB_MAX_MEMORY", "1M")
+    with pytest.raises(ValueError) as info:
+        tune_feedforward(f0_hz=2.0)
+    assert 8 * 50_000 * (9 + 32) * 2 / 2**20 == pytest.approx(31.28, abs=0.01)
+    assert str(info.value) == (
+        "tuning on coarse_points = 31 + 1 runs at once, each 10 periods of 5000 samples would "
+        "need about 31.3 MiB of memory, beyond the budget of 1 MiB (SHAKETABLE_LAB_MAX_MEMORY)")
+
+
+def test_tune_feedforward_says_why_a_stuck_stage_has_no_optimum():
+    with pytest.raises(ValueError) as info:
+        tune_feedforward(friction=Coulomb(1e6), periods=3, coarse_points=3, refine_levels=0)
+    assert str(info.value) == (
+        "the stage does not move at any FF in [0, 30] A: the output has no fundamental above the "
+        "noise floor (friction exceeds the drive), so no FF* can be chosen; lower the friction or "
+        "raise ff_max")
+
+
+def test_tune_checks_progress_before_running(monkeypatch):
+    tuning = sys.modules["shaketable_lab.tuning.search"]  # where tune_feedforward runs its batches
+
+    def never(*a, **k):
+        raise AssertionError("a batch ran before the argument check")
+
+    monkeypatch.setattr(tuning, "simulate_batch", never)
+    with pytest.raises(TypeError, match="progress"):
+        tune_feedforward(progress=1)
+
+
+# ---------------------------------------------------------------------------------------------
+# tune_feedforward's defaults and the options it passes on
+
+
+class _Stop(Exception):
+    pass
+
+
+def _planned_runs(**options):
+    """The ``runs_planned`` that the first ``progress`` call reports (the search stops there)."""
+    calls = []
+
+    def progress(done, planned):
+        calls.append((done, planned))
+        raise _Stop
+
+    with pytest.raises(_Stop):
+        tune_feedforward(progress=progress, **options)
+    return calls[0]
+
+
+def test_tune_feedforward_refines_twice_by_default():
+    """Planned: 3 coarse + refine_levels · 21 + 1 (FF*) = 46 runs with the default two levels."""
+    default = _planned_runs(coarse_points=3, periods=3)
+    assert default == (3, 3 + 2 * 21 + 1)
+    assert default == _planned_runs(coarse_points=3, periods=3, refine_levels=2, refine_points=21)
+
+
+def test_tune_feedforward_passes_floor_ratio_to_the_costs():
+    """With floor_ratio = 1e-3 the harmonics below 0.1 % of |Y_1| do not count: J(3 A) = 0."""
+    res = tune_feedforward(floor_ratio=1e-3, coarse_points=3, refine_levels=0, periods=3,
+                           ff_max=6.0)
+    cost, significant, _ = batch_costs([0.0, 3.0, 6.0], floor_ratio=1e-3, periods=3)
+    assert res.ff_grid.tolist() == [0.0, 3.0, 6.0]
+    np.testing.assert_array_equal(res.cost, cost)
+    assert res.significant == significant and res.cost[1] == 0.0
+    assert res.band == (3.0, 3.0) and res.ff_opt == 3.0
+    # the default floor (1e-9) counts them: the floor ratio is what makes J(3 A) zero here
+    assert batch_costs([3.0], periods=3)[0][0] > 0.0
+
+
+def test_periods_play_no_part_with_a_sampled_reference():
+    """A sampled reference sets the run's length itself; ``periods`` (here 1) is not checked."""
+    fs = 10_000.0
+    t = np.arange(40_000) / fs
+    ref = SampledReference(0.1 * np.sin(2 * np.pi * t), fs, f0_hz=1.0)
+    options = dict(reference=ref, coarse_points=5, ff_max=4.0, refine_levels=0)
+    without = tune_feedforward(**options)
+    with_periods = tune_feedforward(periods=1, **options)
+    assert with_periods.ff_opt == without.ff_opt == 2.0
+    np.testing.assert_array_equal(with_periods.cost, without.cost)
+
+
+def test_refine_levels_beyond_float64_s_resolution_are_refused_before_any_run(monkeypatch):
+    """``tune_feedforward(refine_levels=10**6)`` ran on for hours."""
+    monkeypatch.setattr(search, "batch_costs", lambda *a, **k: pytest.fail("a batch ran"))
+    with pytest.raises(ValueError, match="refine_levels must be at most 40"):
+        tune_feedforward(refine_levels=10**6)

@@ -5,6 +5,7 @@ import json
 import numpy as np
 import pytest
 
+from shaketable_lab import _validate
 from shaketable_lab.widgets import (FRAME_BUDGET, STATIC_GRIDS, LabExplorer, LabModel, LabSettings,
                                     allowed_f0, frame_alt_texts, render_static_frames,
                                     static_fallback_html)
@@ -520,3 +521,31 @@ def test_a_bad_table_is_refused_by_the_explorer(monkeypatch, edit, words):
     monkeypatch.setattr(LabExplorer, "CONTROLS", edit(CONTROLS))
     with pytest.raises(ValueError, match=words):
         LabExplorer(debounce_s=0)
+
+
+# ---------------------------------------------------------------------------------------------
+# LabModel.set validates before it changes anything
+
+
+@pytest.mark.parametrize("change, name", [
+    ({"ff_max": 1e300}, "ff_max"),
+    ({"amplitude_m": 1e300}, "amplitude_m"),
+    ({"periods": 10**9}, "periods"),
+    ({"f0_hz": 1e-5}, "f0_hz"),
+    ({"curve_points": 10**7}, "curve_points"),
+])
+def test_lab_model_set_refuses_by_name(monkeypatch, change, name):
+    monkeypatch.setenv(_validate.MEMORY_ENV, "2G")
+    model = LabModel()
+    before = model.settings
+    with pytest.raises(ValueError) as info:
+        model.set(**change)
+    assert info.value.parameters[0] == name
+    assert "ff_gains" not in str(info.value)
+    assert model.settings == before
+
+
+def test_lab_model_defaults_still_pass(monkeypatch):
+    monkeypatch.setenv(_validate.MEMORY_ENV, "2G")
+    assert LabModel().set(ff_max=1e9, amplitude_m=1000.0) == LabSettings(ff_max=1e9,
+                                                                          amplitude_m=1000.0)

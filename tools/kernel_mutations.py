@@ -35,7 +35,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 TESTS = ["tests/test_friction_reference.py", "tests/test_simulate.py", "tests/test_lugre.py",
-         "tests/test_costs_and_limits.py", "tests/test_cli_options.py", "tests/test_tables.py",
+         "tests/test_tuning_search.py", "tests/test_cli_options.py", "tests/test_tables.py",
          "tests/test_theory.py"]
 TIMEOUT_S = 1200.0
 GOAL = 0.90

@@ -71,7 +71,12 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
     """
     from shaketable_lab.io import check_input_file
 
-    path = check_input_file(str(path), "a file (a measured record: a text or .mat file)")
+    if not isinstance(path, (str, os.PathLike)):
+        raise _validate.ParameterTypeError(
+            f"{{0}} must be a file name (str or path), got {type(path).__name__}", "path")
+    path = check_input_file(os.fspath(path), "a file (a measured record: a text or .mat file)")
+    jitter_limit = _validate.at_most("jitter_limit", _validate.nonnegative("jitter_limit", jitter_limit),
+                                    0.5, why="half a sample period")
     if time_unit is not None and time_unit not in TIME_UNITS:
         raise ValueError(f"time_unit must be one of s, ms, us, got {time_unit!r}")
     if fs_hz is not None:

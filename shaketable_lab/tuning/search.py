@@ -294,6 +294,11 @@ class _CostTable:
         return grid, np.array([self.entries[f][0] for f in grid])
 
 
+MAX_REFINE_LEVELS = 40
+"""Most refinement levels of the FF search: each divides the interval by about refine_points/2,
+so 40 levels reach far below float64's resolution of any FF (10**6 levels ran on for hours)."""
+
+
 def _check_search(ff_min, ff_max, coarse_points, refine_levels, refine_points, method, progress,
                   skip_periods, simulation: dict) -> tuple:
     """The search's options, validated (and the coarse batch's memory checked) before any run."""
@@ -306,7 +311,8 @@ def _check_search(ff_min, ff_max, coarse_points, refine_levels, refine_points, m
         raise _validate.ParameterError(f"{{0}} must exceed {{1}} = {ff_min:g}, got {ff_max:g}",
                                        "ff_max", "ff_min")
     coarse_points = _validate.whole_number("coarse_points", coarse_points, minimum=3)
-    refine_levels = _validate.whole_number("refine_levels", refine_levels, minimum=0)
+    refine_levels = _validate.whole_number("refine_levels", refine_levels, minimum=0,
+                                           maximum=MAX_REFINE_LEVELS)
     refine_points = _validate.whole_number("refine_points", refine_points, minimum=3)
     method = _check_method(method)
     progress = _validate.callable_or_none("progress", progress)

@@ -1,4 +1,4 @@
-"""Issue 12, signals: SIGTERM and SIGINT during ``simulate --csv`` remove the temporary file,
+"""Signals: SIGTERM and SIGINT during ``simulate --csv`` remove the temporary file,
 print one line and exit 143 / 130; the target is never half-written."""
 
 import signal

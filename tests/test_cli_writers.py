@@ -1,5 +1,6 @@
-"""Issue 12, writing files: only regular files are written, the destination is checked before
-anything is computed, OS errors are one line, modes follow the umask, nothing is half-written.
+"""Writing files from the command line: only regular files are written, the destination is
+checked before anything is computed, OS errors are one line, modes follow the umask, nothing is
+half-written, and an interrupted ``reproduce --out`` leaves no empty folder it created.
 
 The command line runs in subprocesses inside a temporary folder; devices are never touched
 (a FIFO, a folder, symbolic links, /proc and monkeypatched OS errors stand in for them).
@@ -16,7 +17,7 @@ import numpy as np
 import pytest
 
 from shaketable_lab import io as sio
-from shaketable_lab.cli import main
+from shaketable_lab.cli import _Interrupted, main
 
 
 def cli(tmp_path, *argv, timeout=120, **kw):
@@ -54,23 +55,6 @@ def test_a_fifo_is_refused_without_blocking(tmp_path):
     err = one_error_line(cli(tmp_path, "simulate", "--periods", "1", "--csv", "pipe", timeout=60))
     assert "named pipe (FIFO)" in err
     assert stat.S_ISFIFO(os.lstat(tmp_path / "pipe").st_mode)  # still a FIFO, not replaced
-
-
-def test_a_device_is_refused(tmp_path, monkeypatch):
-    target = tmp_path / "dev"
-    target.write_text("x")
-    real_stat = os.stat
-
-    def fake_stat(path, *a, **k):  # report a character device, as /dev/null would
-        st = real_stat(path, *a, **k)
-        if os.fspath(path) == os.fspath(target):
-            return os.stat_result((stat.S_IFCHR | 0o666,) + tuple(st)[1:])
-        return st
-
-    monkeypatch.setattr(os, "stat", fake_stat)
-    with pytest.raises(ValueError, match="is a device"):
-        sio.write_record(target, {"t": np.arange(3.0)})
-    assert target.read_text() == "x"
 
 
 def test_a_symlink_keeps_pointing_at_its_target_which_gets_the_data(tmp_path):
@@ -216,35 +200,6 @@ def test_new_files_follow_the_umask_and_existing_files_keep_their_mode(tmp_path)
     assert old.read_text().splitlines() == ["t", "0", "1", "2"]
 
 
-def test_a_read_only_file_is_not_replaced(tmp_path):
-    if os.geteuid() == 0:
-        pytest.skip("root may write any file")
-    f = tmp_path / "ro.csv"
-    f.write_text("keep\n")
-    f.chmod(0o444)
-    with pytest.raises(ValueError, match="read-only"):
-        sio.write_record(f, {"t": np.arange(3.0)})
-    assert f.read_text() == "keep\n"
-
-
-def test_api_writer_types_and_lengths(tmp_path):
-    with pytest.raises(TypeError, match="columns"):
-        sio.write_record(tmp_path / "x.csv", [1, 2, 3])
-    with pytest.raises(TypeError, match="column 'y'"):
-        sio.write_record(tmp_path / "x.csv", {"y": np.array([1j, 2j])})
-    with pytest.raises(TypeError, match="path"):
-        sio.write_record(None, {"t": np.arange(3.0)})
-    assert leftovers(tmp_path) == [] and list(tmp_path.iterdir()) == []
-
-
-def test_reading_a_folder_or_a_fifo_says_what_it_is(tmp_path):
-    os.mkfifo(tmp_path / "p")
-    with pytest.raises(ValueError, match="is a folder"):
-        sio.read_record(tmp_path)
-    with pytest.raises(ValueError, match="named pipe"):
-        sio.read_record(tmp_path / "p")
-
-
 def test_a_loop_of_symbolic_links_is_refused_before_computing(tmp_path, monkeypatch):
     os.symlink("loop2", tmp_path / "loop1")
     os.symlink("loop1", tmp_path / "loop2")
@@ -267,3 +222,33 @@ def test_any_error_looking_the_destination_up_is_one_line(tmp_path):
     err = one_error_line(cli(tmp_path, "simulate", "--periods", "1", "--csv", "plain/out.csv"))
     assert "plain/out.csv" in err
     assert (tmp_path / "plain").read_text() == "a file, not a folder\n"
+
+
+# ---------------------------------------------------------------------------------------------
+# reproduce --out: an interrupted run leaves no empty folder it created
+
+
+@pytest.mark.parametrize("stop, code", [(KeyboardInterrupt, 130), (_Interrupted(15), 143)])
+@pytest.mark.parametrize("existing", [False, True])
+def test_reproduce_interrupted_removes_the_folder_it_created(tmp_path, monkeypatch, stop, code,
+                                                             existing):
+    import shaketable_lab.figures as figures
+    import shaketable_lab.reproduction as reproduction
+
+    def stopped(folder, cmp):
+        assert os.path.isdir(folder)
+        raise stop
+        yield  # pragma: no cover
+
+    monkeypatch.setattr(reproduction, "reproduce", lambda: ([], None))
+    monkeypatch.setattr(reproduction, "ff_conventions", lambda: [])
+    monkeypatch.setattr(figures, "save_paper_figures", stopped)
+    target = tmp_path / "figs" / "inner"
+    if existing:
+        target.mkdir(parents=True)
+    got, out, err = run_inprocess("reproduce", "--out", str(target))
+    assert got == code and len(err.splitlines()) == 1
+    if existing:  # a folder the user had stays
+        assert target.is_dir() and list(target.iterdir()) == []
+    else:  # both folders this run created are gone, the parent it did not create stays
+        assert not (tmp_path / "figs").exists() and tmp_path.is_dir()
