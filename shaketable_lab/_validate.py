@@ -213,7 +213,7 @@ def whole_number(name: str, value, minimum: int = 0, maximum: int | None = None)
     """Return ``value`` as an int, or raise if it is not a whole number >= ``minimum``.
 
     An integral float (``3.0``) is accepted; a string (``"3"``) is a type error.  Counts
-    (``maximum`` None) stay below 2**63, where every later float conversion is exact enough
+    (``maximum`` None) stay below 2⁶³, where every later float conversion is exact enough
     and no estimate overflows (a 400-digit ``periods`` raised OverflowError); a seed passes
     ``maximum`` of its own.
     """

@@ -237,7 +237,8 @@ def test_experiment_f0_whose_period_boundaries_slip_over_the_periods_refused(her
 REPLAY_KEYS = {"record", "scale", "time_scale", "highpass_hz", "pad_s", "fs_hz", "duration_s",
                "peak_displacement_m", "peak_velocity_m_s", "peak_acceleration_g", "target_pga_g",
                "rms_error_m", "peak_error_m", "rms_acceleration_error_g", "peak_current_a",
-               "controller", "ilc_rms_error_m", "spectrum", "csv"}
+               "peak_position_m", "current_clipped_fraction", "controller", "ilc_rms_error_m",
+               "spectrum", "csv"}
 ELCENTRO = ("replay", "--record", "elcentro", "--fs", "1000", "--fit-stroke")
 
 
@@ -251,7 +252,9 @@ def replay_lines(d, command, damping="0.05"):
              f"{d['peak_error_m']:.4g} m; acceleration error RMS "
              f"{d['rms_acceleration_error_g']:.4g} g",
              f"achieved/target PSA (ζ = {damping}) over 0.1–2 s: {sp['ratio_min']:.4g} … "
-             f"{sp['ratio_max']:.4g}"]
+             f"{sp['ratio_max']:.4g}",
+             f"stage peak {1e3 * d['peak_position_m']:.4g} mm (stroke ±76.2 mm), current peak "
+             f"{d['peak_current_a']:.4g} A"]
     if d["ilc_rms_error_m"]:
         lines.append("ILC RMS error per run (m): "
                      + ", ".join(f"{v:.3g}" for v in d["ilc_rms_error_m"]))
@@ -281,6 +284,8 @@ def test_replay_json_keys_and_errors_from_its_csv(here):
     assert d["rms_error_m"] == pytest.approx(float(np.sqrt(np.mean(e ** 2))), rel=1e-9)
     assert d["peak_error_m"] == pytest.approx(float(np.max(np.abs(e))), rel=1e-9)
     assert d["peak_current_a"] == pytest.approx(float(np.max(np.abs(rec.column("i")))), rel=1e-9)
+    assert d["peak_position_m"] == pytest.approx(float(np.max(np.abs(rec.column("x")))), rel=1e-9)
+    assert d["current_clipped_fraction"] == 0.0  # no current limit given
     assert json.loads(run(*ELCENTRO, "--json")[1])["csv"] is None
 
 

@@ -112,7 +112,7 @@ class ReplayResult:
     ilc_rms_error_m: tuple[float, ...]
     target_spectrum: ResponseSpectrum = field(repr=False)
     achieved_spectrum: ResponseSpectrum = field(repr=False)
-    target_acceleration_m_s2: np.ndarray = field(default=None, repr=False)
+    target_acceleration_m_s2: np.ndarray | None = field(default=None, repr=False)
     current_clipped_fraction: float = 0.0
     stroke_m: float | None = None
 

@@ -276,7 +276,7 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
     max_gap_periods : float
         Longest gap the reader may have filled by interpolation, in periods of f0 (default
         :data:`MAX_GAP_PERIODS`): a longer straight line across the record replaces its
-        harmonics (a 2 s gap in a 1 Hz record left |Y_k| 18–20 % low).
+        harmonics (a 2 s gap in a 1 Hz record left ``|Y_k|`` 18–20 % low).
     detrend : str or None
         ``"linear"`` removes a straight line from the output first.
     current : str or None

@@ -296,7 +296,7 @@ class _CostTable:
 
 MAX_REFINE_LEVELS = 40
 """Most refinement levels of the FF search: each divides the interval by about refine_points/2,
-so 40 levels reach far below float64's resolution of any FF (10**6 levels ran on for hours)."""
+so 40 levels reach far below float64's resolution of any FF (10⁶ levels ran on for hours)."""
 
 
 def _check_search(ff_min, ff_max, coarse_points, refine_levels, refine_points, method, progress,
