@@ -275,3 +275,31 @@ def test_read_measurement_names_a_bad_path_and_jitter_limit(tmp_path):
         read_measurement(path, jitter_limit=-0.01)
     with pytest.raises(ValueError, match=r"jitter_limit must be at most 0.5 \(half a sample"):
         read_measurement(path, jitter_limit=0.9)
+
+
+@pytest.mark.parametrize("make", ["long_header", "sparse"])
+def test_a_line_without_end_is_refused_at_once(tmp_path, make):
+    """A 50 MB header line or a 2 GiB sparse file (no line end at all) hung analyze: the head
+    scan re-searched a growing buffer. One pass, refused beyond MAX_LINE_BYTES (4 MiB)."""
+    path = tmp_path / f"{make}.csv"
+    if make == "long_header":
+        path.write_bytes(b"t," + b"x" * (50 * 2**20) + b"\n0,1\n")
+    else:
+        with open(path, "wb") as fh:
+            fh.truncate(2 * 2**30)  # a hole: no disk used
+    with pytest.raises(ValueError, match="line 1 is longer than 4 MiB without a line end"):
+        read_measurement(path)
+
+
+def test_a_mat_file_is_sized_before_it_is_loaded(tmp_path, monkeypatch):
+    """A 2 MB .mat that inflates to 2 GB peaked at 3 GB even with a 100 MB budget: the variables'
+    sizes (scipy.io.whosmat) are checked against the memory budget before loadmat runs."""
+    import scipy.io as sio
+
+    path = tmp_path / "zeros.mat"
+    sio.savemat(path, {"big": np.zeros((2_000_000, 4))}, do_compression=True)  # 64 MB of zeros
+    assert path.stat().st_size < 1_000_000
+    monkeypatch.setenv("SHAKETABLE_LAB_MAX_MEMORY", "100M")
+    monkeypatch.setattr(sio, "loadmat", lambda *a, **k: pytest.fail("loadmat ran"))
+    with pytest.raises(ValueError, match=r"zeros.mat \(8e\+06 numbers in 1 variables\) would need"):
+        read_measurement(path)

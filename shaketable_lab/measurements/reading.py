@@ -11,6 +11,7 @@ imported only when a text or a MATLAB file is read.
 from __future__ import annotations
 
 import ctypes
+import math
 import os
 import re
 
@@ -203,6 +204,9 @@ def _looks_numeric(text: str) -> bool:
     return any(_is_number(s.replace(g, ""), d) for d, g in ((".", ""), (",", ""), (",", "."), (".", ",")))
 
 
+MAX_LINE_BYTES = 4 * 2**20
+"""Longest header, units row or first data row read, bytes (a row of 64 numbers is ~1.5 kB)."""
+
 _HEAD_BYTES = 1 << 16  # the header region is read and decoded here; the body goes to the parser
 MAX_COLUMNS = 1000
 """Most columns a text export may have (a record holds a handful; 10^5 columns of 5 rows took a
@@ -223,10 +227,16 @@ def _head_lines(path):
             start = 3
             notes.append("a UTF-8 byte-order mark was removed")
         encoding = "utf-8"
-        pos, line_no, lines = start, 0, []
+        pos, line_no, lines, searched = start, 0, [], start
         while len(lines) < 3:
-            end = head.find(b"\n", pos)
+            end = head.find(b"\n", max(pos, searched))  # each byte searched once: no n² scan
             if end < 0:
+                searched = len(head)
+                if searched - pos > MAX_LINE_BYTES:  # a header or first row this long is no export
+                    raise ValueError(
+                        f"{path}: line {line_no + 1} is longer than {MAX_LINE_BYTES // 2**20} MiB "
+                        "without a line end: not a text export of a record (a binary or damaged "
+                        "file?)")
                 more = fh.read(_HEAD_BYTES)
                 if more:
                     head += more
@@ -541,6 +551,16 @@ def _read_pyarrow(path, offset, sep, n_columns, j_time, dropped):
 def _read_mat(path, time, fs_hz):
     from scipy import io as sio
 
+    try:  # sizes first: a compressed variable can inflate a thousandfold (2 MB -> 2 GB)
+        listed = sio.whosmat(path)
+    except NotImplementedError:
+        listed = []  # v7.3: refused below
+    except Exception as exc:  # scipy raises several types for a damaged file
+        raise ValueError(f"{path}: cannot be read as a MATLAB file ({exc})") from None
+    elements = sum(math.prod(shape) for _, shape, _ in listed)
+    # loadmat's arrays, then the float copies this reader makes of them: 16 bytes an element
+    _validate.check_memory(16.0 * elements, f"the MATLAB file {_validate.literal(path)} "
+                           f"({elements:.3g} numbers in {len(listed)} variables)", "path")
     try:
         mat = sio.loadmat(path, simplify_cells=True)
     except NotImplementedError:
