@@ -111,3 +111,13 @@ def test_complex_samples_are_a_type_error_not_a_silent_real_part():
         response_spectrum(a, 0.01, [0.5, 1.0])
     with pytest.raises(TypeError, match="periods_s must be an array of real numbers"):
         response_spectrum(a.real, 0.01, [0.5 + 1j])
+
+
+def test_a_record_file_is_sized_against_the_memory_budget_before_it_is_read(tmp_path, monkeypatch):
+    """A 2 GiB .AT2 peaked at 4.2 GB whatever the budget; its size is checked before reading."""
+    path = tmp_path / "huge.AT2"
+    with open(path, "wb") as fh:
+        fh.truncate(2 * 2**30)  # a hole: no disk used
+    monkeypatch.setenv("SHAKETABLE_LAB_MAX_MEMORY", "100M")
+    with pytest.raises(ValueError, match=r"huge.AT2 \(2 GiB of text\) would need about"):
+        read_at2(path)

@@ -16,6 +16,7 @@ time step.  Three sources:
 from __future__ import annotations
 
 import math
+import os
 import re
 from dataclasses import dataclass
 from importlib import resources
@@ -118,6 +119,11 @@ def _read_text(path) -> tuple[str, str]:
     from shaketable_lab.io import check_input_file
 
     path = check_input_file(str(path), "a ground-motion record (a PEER .AT2 or a text file)")
+    size = os.path.getsize(path)
+    # the text, its lines and a float per number: about 4 bytes of memory per byte of file
+    # (a 2 GiB .AT2 peaked at 4.2 GB), checked before anything is read
+    _validate.check_memory(4.0 * size, f"the record {_validate.literal(path)} "
+                           f"({_validate.format_bytes(size)} of text)", "path")
     try:
         return path, Path(path).read_text(encoding="utf-8-sig", errors="strict")
     except (OSError, UnicodeDecodeError) as exc:
