@@ -654,3 +654,15 @@ def test_without_a_current_limit_a_clean_record_has_no_saturation_warning(tmp_pa
     d = json.loads(out)
     assert code == 0 and d["warnings"] == [] and d["saturation_fraction"] is None
     assert run("analyze", path, "--f0", F0, "--current", "nope")[0] == 2  # a wrong name still fails
+
+
+def test_a_manifest_with_an_extra_field_or_latin_1_names_is_read_or_refused_by_line(tmp_path):
+    """An extra field raised AttributeError; a Latin-1 manifest a decode error without its name."""
+    extra = tmp_path / "extra.csv"
+    extra.write_text("file,ff\nrun_a.csv,0\nrun_b.csv,1,oops\n")
+    with pytest.raises(ValueError, match=r"extra.csv: line 3 has 3 fields, the header 2"):
+        read_manifest(extra)
+    latin = tmp_path / "latin.csv"
+    latin.write_bytes("file;ff\nmessung_ä.csv;1,5\n".encode("latin-1"))
+    [(name, ff)] = read_manifest(latin)
+    assert name.endswith("messung_ä.csv") and ff == 1.5

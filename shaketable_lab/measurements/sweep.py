@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import os
 import re
+from pathlib import Path
 from dataclasses import dataclass
 
 import numpy as np
@@ -260,8 +261,11 @@ def read_manifest(path) -> list:
     from shaketable_lab.io import check_input_file
 
     path = check_input_file(str(path), "a manifest file (a CSV with columns file,ff)")
-    with open(path, newline="", encoding="utf-8-sig") as fh:
-        text = fh.read()
+    raw = Path(path).read_bytes()
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:  # a manifest saved by a Latin-1 spreadsheet: its names are that
+        text = raw.decode("latin-1")
     header = text.split("\n", 1)[0]
     sep = ";" if ";" in header and "," not in header else ("\t" if "\t" in header else ",")
     rows = list(csv.DictReader(text.splitlines(), delimiter=sep))
@@ -270,6 +274,9 @@ def read_manifest(path) -> list:
     folder = os.path.dirname(path)
     out = []
     for n, row in enumerate(rows, start=2):
+        if None in row:  # csv puts the fields beyond the header under None
+            raise ValueError(f"{path}: line {n} has {len(row) - 1 + len(row[None])} fields, the "
+                             f"header {len(row) - 1}")
         row = {k.strip().lower(): (v or "").strip() for k, v in row.items()}
         try:
             ff = float(row["ff"].replace(",", ".") if sep != "," else row["ff"])
