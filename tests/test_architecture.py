@@ -62,50 +62,53 @@ def _public_callables():
 
 
 def _documented_parameters(doc: str) -> set:
-    """Names listed in a numpydoc ``Parameters`` (or ``Other Parameters``/``Attributes``) section.
+    """Names listed in a numpydoc ``Parameters``, ``Other Parameters`` or ``Attributes`` section,
+    read by numpydoc's own parser (``numpydoc.docscrape``, as python-control's tests do)."""
+    import warnings
 
-    An entry is a line at the section's indentation, ``name : type``, ``a, b : type`` or a bare
-    ``name``; names in the prose below an entry do not count.
-    """
-    names, section = set(), None
-    lines = doc.splitlines()
-    for i, line in enumerate(lines):
-        nxt = lines[i + 1] if i + 1 < len(lines) else ""
-        if nxt.strip() and set(nxt.strip()) == {"-"} and line.strip():
-            section = line.strip()
-            continue
-        if set(line.strip()) == {"-"}:
-            continue
-        if section not in ("Parameters", "Other Parameters", "Attributes", "Keyword Arguments"):
-            continue
-        if not line.strip() or line.startswith((" ", "\t")):
-            continue
-        head = line.split(" : ", 1)[0] if " : " in line else line
-        names.update(part.strip().lstrip("*") for part in head.split(","))
+    from numpydoc.docscrape import NumpyDocString
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # an unknown section is the docstring's own business
+        parsed = NumpyDocString(doc)
+    names = set()
+    for section in ("Parameters", "Other Parameters", "Attributes"):
+        for entry in parsed[section]:
+            names.update(part.strip().lstrip("*") for part in entry.name.split(","))
     return names
 
 
-@pytest.mark.parametrize("qualname, obj", list(_public_callables()), ids=lambda v: v if isinstance(v, str) else "")
-def test_public_arguments_are_documented(qualname, obj):
+def _undocumented_arguments(qualname, obj) -> list:
     doc = inspect.getdoc(obj) or ""
-    assert doc, f"{qualname} has no docstring"
+    if not doc:
+        return [f"{qualname} has no docstring"]
     target = obj.__init__ if inspect.isclass(obj) else obj
     if inspect.isclass(obj) and target is object.__init__:
-        return
+        return []
     try:
         params = inspect.signature(target).parameters
     except (TypeError, ValueError):
-        return
+        return []
     listed = _documented_parameters(doc)
     if inspect.isclass(obj) and obj.__init__.__doc__:
         listed |= _documented_parameters(inspect.getdoc(obj.__init__))
-    for p in params.values():
-        if p.name in ("self", "cls") or p.kind in (p.VAR_POSITIONAL,):
-            continue
-        assert p.name in listed, f"{qualname}: argument {p.name} is not in its Parameters section"
+    return [f"{qualname}: argument {p.name} is not in its Parameters section"
+            for p in params.values()
+            if p.name not in ("self", "cls") and p.kind is not p.VAR_POSITIONAL
+            and p.name not in listed]
+
+
+@pytest.mark.parametrize("name", [m for m in MODULES if m != "__main__"])
+def test_public_arguments_are_documented(name):
+    """Every public function's and class's arguments are in its numpydoc Parameters (one test a
+    module: the message lists every gap)."""
+    gaps = [gap for qualname, obj in _public_callables()
+            if qualname.rsplit(".", 1)[0] == name for gap in _undocumented_arguments(qualname, obj)]
+    assert gaps == [], "\n".join(gaps)
 
 
 def test_documented_parameters_reads_numpydoc_entries_only():
     doc = ("Do it.\n\nParameters\n----------\nx : float\n    The x; see y.\na, b : int\n"
-           "    Two.\nflag\n    A bare entry.\n\nReturns\n-------\nz : float\n    Result.")
-    assert _documented_parameters(doc) == {"x", "a", "b", "flag"}
+           "    Two.\nflag\n    A bare entry.\n*names : str\n    More.\n\nReturns\n-------\n"
+           "z : float\n    Result.")
+    assert _documented_parameters(doc) == {"x", "a", "b", "flag", "names"}
