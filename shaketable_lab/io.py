@@ -22,10 +22,12 @@ import numpy as np
 
 from shaketable_lab import _validate
 
-_EPOCH_S = 1e6
-"""A first time stamp beyond this (11.6 days) is a clock time: ``t`` is referred to it."""
+EPOCH_S = 1e6
+"""A first time stamp beyond this, s (11.6 days), is a clock time: ``t`` is referred to it
+(CSV records here, measured records in :mod:`shaketable_lab.measurements`)."""
+_EPOCH_S = EPOCH_S
 
-__all__ = ["Record", "read_record", "write_record", "write_csv", "write_simulation_csv",
+__all__ = ["EPOCH_S", "Record", "read_record", "write_record", "write_csv", "write_simulation_csv",
            "check_output_path", "check_input_file", "describe_path"]
 
 

@@ -25,13 +25,14 @@ from pathlib import Path
 import numpy as np
 
 from shaketable_lab import _validate
+from shaketable_lab.model.tables import STANDARD_GRAVITY_M_S2
 from shaketable_lab.simulation.signals import as_generator
 
 __all__ = ["G", "GroundMotion", "el_centro_1940", "read_at2", "read_plain", "kanai_tajimi",
            "MAX_PGA_G"]
 
-G = 9.80665
-"""Standard gravity, m/s² (the unit g of every acceleration here)."""
+G = STANDARD_GRAVITY_M_S2
+"""Standard gravity, m/s² (the unit g of every acceleration here; ``model.tables``' constant)."""
 
 MAX_PGA_G = 100.0
 """Largest PGA a synthetic motion may be given, g (over 20 times the largest recorded, about 4 g)."""

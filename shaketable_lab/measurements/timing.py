@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from shaketable_lab.io import EPOCH_S as _EPOCH_S  # first stamps beyond it are clock times
+
 __all__ = ["regularize"]
 
-_EPOCH_S = 1e6  # first stamps beyond this (11.6 days) are clock times: refer to the first stamp
 
 
 def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
@@ -138,7 +139,11 @@ def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
 
 
 def _line_fit(x, y):
-    """Slope and intercept of the least-squares line through (x, y), from centred sums."""
+    """Slope and intercept of the least-squares line through (x, y), from centred sums.
+
+    Not ``np.polyfit(x, y, 1)``: it builds the N × 2 Vandermonde matrix and solves it by SVD
+    (160 MB and seconds for a 10⁷-sample record); the centred sums need two passes and no copy.
+    """
     xm, ym = float(x.mean()), float(y.mean())
     dx = x - xm
     slope = float((np.dot(dx, y) - ym * dx.sum()) / np.dot(dx, dx))

@@ -41,6 +41,8 @@ it (the default ideal model runs it, as the paper did).
 from __future__ import annotations
 
 import math
+
+from scipy import constants as _scipy_constants
 from dataclasses import dataclass
 
 from shaketable_lab import _validate
@@ -49,8 +51,8 @@ from shaketable_lab.model.plant import PlantParameters
 __all__ = ["STANDARD_GRAVITY_M_S2", "TableLimits", "TablePreset", "SHAKE_TABLE_II", "TABLES",
            "get_table"]
 
-STANDARD_GRAVITY_M_S2 = 9.80665
-"""Standard gravity g, m/s² (for limits given in g)."""
+STANDARD_GRAVITY_M_S2 = _scipy_constants.g
+"""Standard gravity g, m/s² (``scipy.constants.g``, 9.80665; the one definition in the package)."""
 
 
 @dataclass(frozen=True)
