@@ -16,6 +16,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from shaketable_lab import _validate
+from shaketable_lab.model.tables import TableLimits
 from shaketable_lab.earthquakes.ground_motion import G, GroundMotion
 from shaketable_lab.friction import Coulomb, Friction
 from shaketable_lab.model.plant import PAPER_PLANT, PlantParameters
@@ -42,8 +43,10 @@ MAX_COMMAND_M = 1000.0
 
 
 @dataclass(frozen=True)
-class CommandLimits:
-    """What a table can do; ``None`` for a quantity without a limit.
+class CommandLimits(TableLimits):
+    """A table's limits as a replay checks its command: :class:`~shaketable_lab.model.tables.TableLimits`
+    (the same four quantities, ``None`` for one without a limit), with the stroke kept between
+    1 nm and 1 km, where a command can be computed.
 
     Attributes
     ----------
@@ -55,17 +58,12 @@ class CommandLimits:
         Largest acceleration magnitude, m/s².
     current_a : float or None
         Amplifier current limit, A (checked against :math:`K_f|a| + F_c`).
+    name : str
+        Whose limits they are, for messages.
     """
 
-    stroke_m: float | None = None
-    velocity_m_s: float | None = None
-    acceleration_m_s2: float | None = None
-    current_a: float | None = None
-
     def __post_init__(self):
-        for name in ("stroke_m", "velocity_m_s", "acceleration_m_s2", "current_a"):
-            if getattr(self, name) is not None:
-                object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
+        super().__post_init__()
         if self.stroke_m is not None and not MIN_COMMAND_M <= self.stroke_m <= MAX_COMMAND_M:
             raise _validate.ParameterError(
                 f"{{0}} must lie in [{MIN_COMMAND_M:g}, {MAX_COMMAND_M:g}] m (1 nm, below which no "
