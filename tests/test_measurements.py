@@ -666,3 +666,21 @@ def test_a_manifest_with_an_extra_field_or_latin_1_names_is_read_or_refused_by_l
     latin.write_bytes("file;ff\nmessung_ä.csv;1,5\n".encode("latin-1"))
     [(name, ff)] = read_manifest(latin)
     assert name.endswith("messung_ä.csv") and ff == 1.5
+
+
+def test_a_sweep_with_a_zero_cost_band_takes_its_middle():
+    """FF* is the middle of the band of gains whose records show no significant harmonic
+    (J = 0), not the first gain of it: noise-free runs at 0, 1 and 4 A keep a third harmonic,
+    those at 2 and 3 A have none, so the band is [2, 3] A and FF* = 2.5 A. (With noise a clean
+    run's nine higher bins are each flagged by a 5 % test: J = 0 is then a matter of chance.)"""
+    def record(ff, harmonic_m, seed):
+        t = np.arange(10_000) / 1000.0
+        r = 0.02 * np.sin(2 * np.pi * t)
+        y = 0.98 * r + harmonic_m * np.sin(3 * 2 * np.pi * t + 0.1 * seed)
+        return Measurement(t, {"r": r, "y": y}, 1000.0, f"ff{ff}.csv")
+
+    gains = [0.0, 1.0, 2.0, 3.0, 4.0]
+    third = {0.0: 2e-4, 1.0: 1e-4, 2.0: 0.0, 3.0: 0.0, 4.0: 1e-4}
+    res = tune_from_records([record(f, third[f], k) for k, f in enumerate(gains)], gains, f0_hz=1.0)
+    assert [run.cost == 0.0 for run in res.runs] == [False, False, True, True, False]
+    assert res.band == (2.0, 3.0) and res.ff_opt == 2.5

@@ -216,3 +216,27 @@ def test_stroke_range_in_the_library():
         with pytest.raises(ValueError, match="stroke_m"):
             CommandLimits(stroke_m=bad)
     assert CommandLimits(stroke_m=MIN_COMMAND_M).stroke_m == MIN_COMMAND_M
+
+
+def test_the_naive_double_integral_is_in_metres_from_an_acceleration_in_g():
+    """A constant 0.1 g from rest: the trapezoidal double integral is exact for it,
+    x(t) = ½·0.1·9.80665·t² m (standard gravity, not 9.81 nor 1), times the scale."""
+    from shaketable_lab.earthquakes import GroundMotion, double_integral
+
+    motion = GroundMotion(np.full(501, 0.1), 0.01, "constant")
+    t, x = double_integral(motion, scale=2.0)
+    np.testing.assert_allclose(x, 0.5 * 2.0 * 0.1 * 9.80665 * t**2, rtol=1e-12, atol=1e-15)
+    assert t[-1] == pytest.approx(5.0)
+
+
+def test_ilc_filters_the_whole_next_drive_not_only_the_correction():
+    """d_{j+1} = Q(d_j + γ e_j): a drive's content above Q's cutoff is removed even with no
+    error (filtering only γ e would leave it), and content well below passes as d + γ e."""
+    fs = 1000.0
+    t = np.arange(4000) / fs
+    high = np.sin(2 * np.pi * 150.0 * t)  # far above the 40 Hz cutoff: the 4th-order Q² kills it
+    low = np.sin(2 * np.pi * 1.0 * t)
+    out = ilc_update(high, np.zeros_like(t), fs_hz=fs, learning_gain=0.5, q_cutoff_hz=40.0)
+    assert np.max(np.abs(out[500:-500])) < 1e-3
+    out = ilc_update(low, 0.2 * low, fs_hz=fs, learning_gain=0.5, q_cutoff_hz=40.0)
+    np.testing.assert_allclose(out[500:-500], 1.1 * low[500:-500], atol=1e-3)
