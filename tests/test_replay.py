@@ -240,3 +240,16 @@ def test_ilc_filters_the_whole_next_drive_not_only_the_correction():
     assert np.max(np.abs(out[500:-500])) < 1e-3
     out = ilc_update(low, 0.2 * low, fs_hz=fs, learning_gain=0.5, q_cutoff_hz=40.0)
     np.testing.assert_allclose(out[500:-500], 1.1 * low[500:-500], atol=1e-3)
+
+
+def test_a_fitted_command_leaves_the_break_away_current_under_the_limit():
+    """The current a command needs is K_f |a| + F_s (the break-away level, not F_c): with a
+    Stribeck table (F_s = 3 A, F_c = 1 A) and a 5 A limit that binds before the stroke, the fit
+    scales the command so that K_f·max|a| + F_s = stroke_fraction·(5 A − F_s) + F_s exactly."""
+    friction = Stribeck(1.0, 3.0, 0.01)
+    limits = CommandLimits(stroke_m=0.5, current_a=5.0)
+    cmd = table_command(el_centro_1940(), fit_stroke=True, stroke_fraction=0.9, limits=limits,
+                        friction=friction)
+    needed = PAPER_PLANT.K_f * float(np.max(np.abs(cmd.acceleration_m_s2)))
+    assert needed == pytest.approx(0.9 * (5.0 - 3.0), rel=1e-9)
+    assert cmd.peak_displacement_m < 0.9 * 0.5  # the stroke did not bind
