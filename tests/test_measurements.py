@@ -684,3 +684,20 @@ def test_a_sweep_with_a_zero_cost_band_takes_its_middle():
     res = tune_from_records([record(f, third[f], k) for k, f in enumerate(gains)], gains, f0_hz=1.0)
     assert [run.cost == 0.0 for run in res.runs] == [False, False, True, True, False]
     assert res.band == (2.0, 3.0) and res.ff_opt == 2.5
+    # next: halve the steps on either side of the band, and its middle (not yet measured)
+    assert res.bracket == (1.0, 4.0) and res.next_ff == (1.5, 2.5, 3.5)
+
+
+def test_a_sweep_whose_best_gain_is_its_last_steps_one_grid_step_beyond():
+    """J falling all the way to the largest gain measured: FF* is that gain, and the next gain to
+    try lies one step beyond it (the optimum may be outside the range), besides the half step."""
+    def record(ff, harmonic_m):
+        t = np.arange(10_000) / 1000.0
+        r = 0.02 * np.sin(2 * np.pi * t)
+        y = 0.98 * r + harmonic_m * np.sin(3 * 2 * np.pi * t)
+        return Measurement(t, {"r": r, "y": y}, 1000.0, f"ff{ff}.csv")
+
+    gains = [0.0, 0.5, 1.0]
+    res = tune_from_records([record(f, 3e-4 * (1.5 - f)) for f in gains], gains, f0_hz=1.0)
+    assert res.band is None and res.ff_opt == 1.0
+    assert res.next_ff == (0.75, 1.5)
