@@ -87,3 +87,18 @@ def test_an_ascii_standard_output_gets_stand_ins_not_half_a_report():
     proc = _cli("simulate", "--periods", "2", env={**os.environ, "PYTHONIOENCODING": "ascii"})
     assert proc.returncode == 0 and proc.stderr == ""
     assert "current: RMS" in proc.stdout and "noise ?0 m" in proc.stdout
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["simulate", "--static", "-5"], "--static does not apply to --friction-model coulomb"),
+    (["simulate", "--viscous", "2"], "--viscous does not apply to --friction-model coulomb"),
+    (["simulate", "--friction-model", "viscous", "--stribeck-velocity", "0.01"],
+     "--stribeck-velocity does not apply to --friction-model viscous"),
+    (["simulate", "--sigma0", "nan"], "--sigma0 must be a finite real number"),
+    (["replay", "--record", "elcentro", "--dt", "nan"], "--dt is the step of a plain file"),
+])
+def test_options_the_chosen_mode_ignores_are_refused_or_checked(argv, says):
+    """``--sigma0 nan`` with Coulomb, ``--static -5`` with Coulomb and ``--dt nan`` with El Centro
+    ran as if they were not there: a typo in an option passed unseen."""
+    code, out, err = run(*argv)
+    assert code == 2 and out == "" and says in one_line(err)

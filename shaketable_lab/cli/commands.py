@@ -25,6 +25,17 @@ def _model_kwargs(a, *, with_ff: bool) -> dict:
     from shaketable_lab.model.tables import get_table
 
     viscous = a.viscous
+    # options the chosen friction model ignores are refused (--static -5 with Coulomb passed),
+    # and the LuGre constants, which have defaults, are checked whatever the model
+    used = {"coulomb": (), "viscous": ("viscous",), "stribeck": ("static", "stribeck_velocity",
+            "viscous"), "lugre": ("static", "stribeck_velocity", "viscous")}[a.friction_model]
+    for name in ("static", "stribeck_velocity", "viscous"):
+        if getattr(a, name) is not None and name not in used:
+            raise UsageError(f"--{name.replace('_', '-')} does not apply to --friction-model "
+                             f"{a.friction_model}")
+    if a.friction_model != "lugre":
+        _validate.positive("--sigma0", a.sigma0)
+        _validate.nonnegative("--sigma1", a.sigma1)
     if a.friction_model == "coulomb":
         friction = Coulomb(a.friction)
     elif a.friction_model == "viscous":
@@ -293,6 +304,11 @@ def _cmd_replay(a, out, err):
                                                           read_plain)
 
     dest = csv_destination(a)
+    if a.dt is not None and not (a.record is not None and a.record.lower() != "elcentro"
+                                 and os.path.splitext(a.record)[1].lower() != ".at2"):
+        # an option the chosen source ignores would let a typo pass unseen
+        raise UsageError("--dt is the step of a plain file of accelerations (--record FILE); "
+                         "El Centro, a .AT2 file and a synthetic motion carry their own")
     if a.record is not None and a.record.lower() == "elcentro":
         motion = el_centro_1940()
     elif a.record is not None:
