@@ -1,6 +1,6 @@
 # shaketable-lab: two commands for everyone.
 #   make book   build the HTML book into _build/html (creates .venv on first use)
-#   make test   build the book and run every test (unit, doctests, browser, JupyterLab) in two lanes
+#   make test   build the book and run every test (unit, doctests, nbval, browser, JupyterLab) in two lanes
 # Building needs Python and make only (MathJax comes from the pip package sphinx-mathjax-offline);
 # npm is used by `make test` alone, for axe-core, the accessibility checker the browser test runs.
 PYTHON ?= python3
@@ -57,9 +57,9 @@ pdf: book
 	@test -s _build/latex/shaketable-lab.pdf && echo "PDF: _build/latex/shaketable-lab.pdf"
 
 # The tests in two lanes that share the 2 cores: the built book's (the build executes every
-# chapter once and fails on an error in any cell; then the PDF, the browser and accessibility
-# tests and the checks of the written pages) beside the rest (unit tests and doctests with
-# pytest-xdist, then every chapter run in JupyterLab). Measured times: README, "Tests".
+# chapter and fails on an error in any cell; then the PDF, the browser and accessibility tests
+# and the checks of the written pages) beside the rest (unit tests and doctests with
+# pytest-xdist, every chapter through nbval, then every chapter run in JupyterLab). Measured times: README, "Tests".
 BUILT_TESTS := tests/test_book_browser.py tests/test_book_pdf.py tests/test_course_book.py
 LAB_TESTS   := tests/test_jupyterlab_chapters.py tests/test_jupyterlab.py
 PYTEST      := $(BIN)/python -m pytest -p no:cacheprovider
@@ -72,12 +72,13 @@ test-built: book pdf axe
 
 test-unit: $(STAMP)
 	$(PYTEST) -n 2 tests shaketable_lab $(foreach t,$(BUILT_TESTS) $(LAB_TESTS),--ignore=$(t))
+	$(MAKE) --no-print-directory nbval
 	$(PYTEST) $(LAB_TESTS)
 
-# every chapter through nbval, as a course's own CI would run them (the book build already fails
-# on an error in any cell; this is the same check in nbval's terms, on demand)
+# every chapter through nbval, as a course's own CI runs them: each notebook on one worker
+# (--dist loadfile keeps a notebook's cells in order in one kernel), two at a time
 nbval: $(STAMP)
-	$(PYTEST) --nbval-lax book
+	$(PYTEST) -n 2 --dist loadfile --nbval-lax book
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab book/
