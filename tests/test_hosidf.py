@@ -29,6 +29,7 @@ from shaketable_lab.hosidf import (HarmonicAnalysis, NotASinusoidWarning, analyz
 from shaketable_lab.hosidf.closed_loop import closed_loop_noise_floor
 from shaketable_lab.hosidf.noise_calibration import noise_only_analysis
 from shaketable_lab.tuning import hosidf_cost
+from record_support import A3, A5, F0, PERIODS, U, known_harmonics_record  # noqa: F401
 
 
 def test_single_sided_reads_back_amplitude_and_phase():
@@ -465,25 +466,11 @@ def test_analyze_harmonics_judges_the_period_slip_over_the_whole_record():
 # H_k = Y_k / U^k and the DC bin, on a record with known harmonics
 
 
-F0, PERIODS = 1.0, 9  # FS = 1000 Hz, as above
-
-
-U, A3, A5 = 0.1, 1e-3, 4e-4  # input amplitude (m) and the two harmonics of the output (m)
-
-
-def _record(u_amp=U, a3=A3, a5=A5, dc=0.0, noise=1e-7, seed=11):
-    t = np.arange(int(PERIODS * FS / F0)) / FS
-    w = 2 * np.pi * F0
-    u = u_amp * np.sin(w * t)
-    g = np.random.default_rng(seed)
-    y = (dc + u + a3 * np.sin(3 * w * t + 0.4) + a5 * np.sin(5 * w * t - 1.1)
-         + g.uniform(-noise, noise, t.size))
-    return u, y
 
 
 @pytest.mark.parametrize("u_amp", [0.1, 0.02])
 def test_hosidf_divides_by_the_input_to_the_kth_power(u_amp):
-    u, y = _record(u_amp=u_amp)
+    u, y = known_harmonics_record(u_amp=u_amp)
     res = analyze_harmonics(u, y, fs_hz=FS, f0_hz=F0)
     assert abs(res.H[1]) == pytest.approx(1.0, rel=1e-5)
     assert abs(res.H[3]) == pytest.approx(A3 / u_amp**3, rel=1e-4)
@@ -491,7 +478,7 @@ def test_hosidf_divides_by_the_input_to_the_kth_power(u_amp):
 
 
 def test_dc_is_never_a_significant_harmonic():
-    u, y = _record(dc=0.05)
+    u, y = known_harmonics_record(dc=0.05)
     res = analyze_harmonics(u, y, fs_hz=FS, f0_hz=F0)
     assert res.amplitude[0] == pytest.approx(0.05, rel=1e-4)  # the offset is measured ...
     assert not res.significant[0]  # ... but it is not a harmonic of the excitation

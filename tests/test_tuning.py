@@ -30,6 +30,7 @@ from shaketable_lab.tuning import (SeedStudy, cost_across_seeds, cost_weakness_e
 from shaketable_lab.tuning.explanations import cost_shape_rows
 from shaketable_lab.tuning.search import batch_costs, tune_feedforward
 from shaketable_lab.tuning.weaknesses import optimum_by_method, significance_across_seeds
+from record_support import A3, A5, F0, FS, PERIODS, U, known_harmonics_record  # noqa: F401
 
 
 @pytest.mark.parametrize("F_c", [1.0, 2.0, 4.0])
@@ -263,25 +264,11 @@ def test_significance_across_seeds_uses_each_seed():
 # costs on a record with known harmonic amplitudes, worked out here
 
 
-FS, F0, PERIODS = 1000.0, 1.0, 9
-
-
-U, A3, A5 = 0.1, 1e-3, 4e-4  # input amplitude (m) and the two harmonics of the output (m)
-
-
-def _record(u_amp=U, a3=A3, a5=A5, dc=0.0, noise=1e-7, seed=11):
-    t = np.arange(int(PERIODS * FS / F0)) / FS
-    w = 2 * np.pi * F0
-    u = u_amp * np.sin(w * t)
-    g = np.random.default_rng(seed)
-    y = (dc + u + a3 * np.sin(3 * w * t + 0.4) + a5 * np.sin(5 * w * t - 1.1)
-         + g.uniform(-noise, noise, t.size))
-    return u, y
 
 
 @pytest.fixture(scope="module")
 def analysis():
-    u, y = _record()
+    u, y = known_harmonics_record()
     return analyze_harmonics(u, y, fs_hz=FS, f0_hz=F0, eta=0.999)
 
 
