@@ -89,7 +89,7 @@ class HarmonicAnalysis:
 
     def __post_init__(self):
         # H_k divides by U_1^k: refuse a K whose power leaves float64's range (it printed inf)
-        u1 = np.abs(self.input_periods.mean(axis=-2)[..., 1])
+        u1 = np.abs(self.U[..., 1])  # the cached mean spectrum, computed once here
         K = int(np.max(self.k))
         with np.errstate(divide="ignore"):
             log_power = K * np.log10(u1[u1 > 0]) if np.any(u1 > 0) else np.zeros(1)
