@@ -396,7 +396,8 @@ def test_check_fundamental_gives_the_percentage_a_stage_follows():
         check_fundamental(a, name="the table", reference_ratio=0.5)
     assert str(info.value) == (
         "the table hardly moves: |Y_1| = 0.001 is 1 % of the reference's |U_1| = 0.1 "
-        "(below 50 %); friction exceeds the drive, and no HOSIDF or cost would mean anything")
+        "(below 50 %): the stage does not move (friction exceeds the drive, or the output is not "
+        "the position in the reference's unit), and no HOSIDF or cost would mean anything")
 
 
 # ---------------------------------------------------------------------------------------------

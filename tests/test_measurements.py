@@ -582,7 +582,7 @@ def test_a_stage_that_never_moves_is_refused_and_one_that_moves_is_not():
 def test_a_sweep_with_a_record_that_never_moves_names_it(tmp_path):
     """A still record beside real ones must not become FF* (it made FF* = 5 A, band [5, 5])."""
     records = [_motion_records(s, moving=True) for s in range(3)] + [_motion_records(9, False)]
-    with pytest.raises(ValueError, match="seed9.csv: the stage does not move"):
+    with pytest.raises(ValueError, match="seed9.csv: the output column 'y' hardly moves"):
         tune_from_records(records, [0.0, 1.0, 2.0, 5.0], f0_hz=1.0)
 
 

@@ -248,8 +248,9 @@ def check_fundamental(analysis: HarmonicAnalysis, *, name: str = "the output y",
     if reference_ratio is not None and y1 < reference_ratio * u1:
         raise ValueError(
             f"{name} hardly moves: |Y_1| = {y1:.3g} is {100 * y1 / u1:.3g} % of the "
-            f"reference's |U_1| = {u1:.3g} (below {100 * reference_ratio:g} %); friction "
-            "exceeds the drive, and no HOSIDF or cost would mean anything")
+            f"reference's |U_1| = {u1:.3g} (below {100 * reference_ratio:g} %): the stage does "
+            "not move (friction exceeds the drive, or the output is not the position in the "
+            "reference's unit), and no HOSIDF or cost would mean anything")
 
 
 _POWER_LIMIT = 300

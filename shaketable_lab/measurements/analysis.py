@@ -454,15 +454,10 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
         analysis = HarmonicAnalysis(f0_hz, fs, np.arange(K + 1), N, eta, DEFAULT_FLOOR_RATIO,
                                     bins[0], bins[1])
         estimator, used = "least-squares", int(edges[-1] - edges[0])
-    check_fundamental(analysis, name=f"{m.path}: the output column {out_name!r}")
+    # no fundamental, or one below MIN_MOTION_RATIO of the input's: the stage does not move
+    check_fundamental(analysis, name=f"{m.path}: the output column {out_name!r}",
+                      reference_ratio=MIN_MOTION_RATIO)
     u1, y1 = float(np.abs(analysis.U[1])), float(analysis.amplitude[1])
-    if y1 < MIN_MOTION_RATIO * u1:  # a stage that does not move: no number to report
-        raise ValueError(
-            f"{m.path}: the stage does not move: the output {out_name!r} has a fundamental of "
-            f"{y1:.3g}, {100 * y1 / u1:.3g} % of the input {in_name!r}'s {u1:.3g} (below "
-            f"{100 * MIN_MOTION_RATIO:g} %), so no HOSIDF or cost would mean anything (friction "
-            "beyond the drive, or the output column is not the table's position in the input's "
-            "unit: then give a units row or --input-scale / --output-scale)")
     steady, how_far, extra = steady_state(analysis.output_periods, y1)
     if not steady:
         where = (f"skip {skip_periods + extra} periods (--skip-periods {skip_periods + extra}), "
@@ -472,7 +467,7 @@ def analyze_measurement(measurement: Measurement, *, f0_hz: float, input: str = 
              f"the first analysed period lie {how_far:.3g} standard deviations from those of the "
              f"later periods (a transient still settling); {where}")
     h1 = y1 / u1 if u1 > 0 else float("inf")
-    if y1 >= MIN_MOTION_RATIO * u1 and not H1_RANGE[0] <= h1 <= H1_RANGE[1]:
+    if not H1_RANGE[0] <= h1 <= H1_RANGE[1]:
         units = {r: scaling[r]["unit"] or "no unit given" for r in ("input", "output")}
         warn("units", f"|H_1| = {h1:.4g}: the output {out_name!r} ({units['output']}, ×"
              f"{scaling['output']['factor']:g}) over the input {in_name!r} ({units['input']}, ×"
