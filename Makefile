@@ -1,6 +1,6 @@
 # shaketable-lab: two commands for everyone.
 #   make book   build the HTML book into _build/html (creates .venv on first use)
-#   make test   build the book and run every test (unit, doctests, nbval, browser, JupyterLab) in two lanes
+#   make test   build the book and run every test (unit, doctests, browser, JupyterLab) in two lanes
 # Building needs Python and make only (MathJax comes from the pip package sphinx-mathjax-offline);
 # npm is used by `make test` alone, for axe-core, the accessibility checker the browser test runs.
 PYTHON ?= python3
@@ -16,9 +16,16 @@ LIBSTAMP := _build/.library-stamp
 $(STAMP): requirements.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 10), "Python 3.10+ is needed"'
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -r requirements.txt
-	$(BIN)/python -m pip install --quiet --no-deps -e .
+	@# uv (PyPI) installs the same list as pip, several times faster (a minute less in CI);
+	@# where it cannot be had, pip does the work
+	if $(BIN)/python -m pip install --quiet "uv>=0.9,<1"; then \
+	  $(BIN)/uv pip install --quiet --python $(BIN)/python -r requirements.txt && \
+	  $(BIN)/uv pip install --quiet --python $(BIN)/python --no-deps -e .; \
+	else \
+	  $(BIN)/python -m pip install --quiet --upgrade pip && \
+	  $(BIN)/python -m pip install --quiet -r requirements.txt && \
+	  $(BIN)/python -m pip install --quiet --no-deps -e .; \
+	fi
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (shaketable-lab)" >/dev/null
 	@# nbgrader is for the course kit's commands; its JupyterLab menus and server pages stay off
 	@# in the students' JupyterLab (an instructor turns them on with `jupyter labextension enable`).
@@ -59,7 +66,9 @@ pdf: book
 # The tests in two lanes that share the 2 cores: the built book's (the build executes every
 # chapter and fails on an error in any cell; then the PDF, the browser and accessibility tests
 # and the checks of the written pages) beside the rest (unit tests and doctests with
-# pytest-xdist, every chapter through nbval, then every chapter run in JupyterLab). Measured times: README, "Tests".
+# pytest-xdist, then every chapter run in JupyterLab). The chapters run once for the book and
+# once as a student runs them; `make nbval` (not part of `make test`) is a course's CI command,
+# whose bite one unit test checks on chapter 3. Measured times: README, "Quick start".
 BUILT_TESTS := tests/test_book_browser.py tests/test_book_pdf.py tests/test_course_book.py
 LAB_TESTS   := tests/test_jupyterlab_chapters.py tests/test_jupyterlab.py
 PYTEST      := $(BIN)/python -m pytest -p no:cacheprovider
@@ -72,7 +81,6 @@ test-built: book pdf axe
 
 test-unit: $(STAMP)
 	$(PYTEST) -n 2 tests shaketable_lab $(foreach t,$(BUILT_TESTS) $(LAB_TESTS),--ignore=$(t))
-	$(MAKE) --no-print-directory nbval
 	$(PYTEST) $(LAB_TESTS)
 
 # every chapter through nbval, as a course's own CI runs them: each notebook on one worker

@@ -23,8 +23,13 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 @contextlib.contextmanager
-def running_jupyterlab(folder: Path, timeout_s: float = 90.0):
-    """Start JupyterLab with ``folder`` as its root; yield ``(base_url, token)``; stop it afterwards."""
+def running_jupyterlab(folder: Path, timeout_s: float = 90.0, *, expose_app: bool = False):
+    """Start JupyterLab with ``folder`` as its root; yield ``(base_url, token)``; stop it afterwards.
+
+    ``expose_app`` sets ``window.jupyterapp`` in the page (JupyterLab's own switch for its
+    end-to-end tests, Galata), so that a test can run JupyterLab's commands: open a notebook in
+    the running application instead of loading the application again for each one.
+    """
     jupyter = Path(sys.executable).with_name("jupyter")
     require(jupyter.exists(), "JupyterLab is not installed in this environment (pip install jupyterlab)")
     folder = Path(folder)
@@ -35,7 +40,8 @@ def running_jupyterlab(folder: Path, timeout_s: float = 90.0):
     proc = subprocess.Popen(
         [str(jupyter), "lab", "--no-browser", "--ip=127.0.0.1", f"--port={port}", "--allow-root",
          f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={folder}",
-         "--LabApp.news_url=", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"],
+         "--LabApp.news_url=", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
+         *(["--LabApp.expose_app_in_browser=True"] if expose_app else [])],
         stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
     base = f"http://127.0.0.1:{port}"
     try:

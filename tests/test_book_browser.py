@@ -70,34 +70,46 @@ _AXE_RUN = """async (tags) => {
 
 @pytest.fixture(scope="module")
 def visits(site):
-    """Each page opened once per way a reader sees it, its checks' findings kept for the tests.
+    """Each page opened once, the findings of every check kept for the tests that read them.
 
-    ``visits(page_path)``: a desktop window (1280 x 800) in light mode, no network: the first
-    load's bytes (before lazy figures are asked for), then the load checks (every image, every
-    equation typeset, links, nothing fetched from outside) and axe-core's WCAG 2.1 A/AA check.
-    ``visits(page_path, "dark")``: axe in dark mode; ``visits(page_path, "phone")``: the 390 px
-    layout.  Opening each page three times instead of five (the checks used to load it one
-    each) takes about 40 % off the browser tests; each check still fails on its own.
+    ``visits(page_path)`` loads the page in a desktop window (1280 x 800), light mode, no
+    network, and records in turn: the first load's bytes (before lazy figures are asked for);
+    the load checks (every image, every equation typeset, links, nothing fetched from
+    outside); axe-core's WCAG 2.1 A/AA check; then, on the same page, the reader's switch to
+    dark mode (the theme's own button, with the system preference dark too) and axe again;
+    then the window narrowed to a 390 px phone's width and the overflow check (the book's
+    script re-marks scroll boxes on resize, as a phone turned on its side does). One load
+    per page instead of three takes about half off the browser tests; each check still
+    fails on its own.
     """
     base, browser = site
     axe = axe_source() if AXE_JS.exists() else None
     seen = {}
 
-    def visit(page_path, how="desktop"):
-        key = (page_path, how)
-        if key not in seen:
-            seen[key] = _visit(browser, base, page_path, how, axe)
-        return seen[key]
+    def visit(page_path):
+        if page_path not in seen:
+            seen[page_path] = _visit(browser, base, page_path, axe)
+        return seen[page_path]
     return visit
 
 
-def _visit(browser, base, page_path, how, axe):
+_TO_DARK = """() => {
+    const button = document.querySelector('.theme-switch-button');
+    if (!button) return document.documentElement.dataset.theme;
+    for (let i = 0; i < 3 && document.documentElement.dataset.theme !== 'dark'; i++) button.click();
+    return document.documentElement.dataset.theme;
+}"""
+
+
+_SETTLED = """async () => {
+    await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+    await Promise.all(document.getAnimations().map(a => a.finished.catch(() => null)));
+}"""
+
+
+def _visit(browser, base, page_path, axe):
     found = {}
-    if how == "phone":
-        ctx = offline_context(browser, **PHONE)
-    else:
-        ctx = offline_context(browser, mode="dark" if how == "dark" else "light",
-                              viewport={"width": 1280, "height": 800})
+    ctx = offline_context(browser, mode="light", viewport={"width": 1280, "height": 800})
     external, failed, fetched = [], [], {}
 
     def route(r):  # offline_context's rule, recording what it refuses
@@ -117,18 +129,23 @@ def _visit(browser, base, page_path, how, axe):
                 lambda req: fetched.__setitem__(req.url, req.sizes()["responseBodySize"]))
         response = goto_settled(page, base, page_path)
         wait_until_typeset(page)
-        found["theme"] = page.evaluate("() => document.documentElement.dataset.theme")
-        if how == "phone":
-            found["overflow"] = page.evaluate(_OVERFLOW)
-            return found
-        if how == "desktop":
-            page.wait_for_load_state("networkidle")
-            found["fetched"] = dict(fetched)
-            found["math_count"] = page.locator(".math").count()
-            found.update(_load_checks(page, response))
+        found["theme_light"] = page.evaluate("() => document.documentElement.dataset.theme")
+        page.wait_for_load_state("networkidle")
+        found["fetched"] = dict(fetched)
+        found["math_count"] = page.locator(".math").count()
+        found.update(_load_checks(page, response))
         if axe is not None:
             page.add_script_tag(content=axe)
-            found["axe"] = page.evaluate(_AXE_RUN, WCAG21_AA_TAGS)
+            found["axe_light"] = page.evaluate(_AXE_RUN, WCAG21_AA_TAGS)
+            page.emulate_media(color_scheme="dark")
+            found["theme_dark"] = page.evaluate(_TO_DARK)
+            # the theme fades its colours in: axe reads them once every transition has ended
+            page.evaluate(_SETTLED)
+            found["axe_dark"] = page.evaluate(_AXE_RUN, WCAG21_AA_TAGS)
+        page.set_viewport_size(PHONE["viewport"])
+        # the book's resize handler and the theme's are debounced (up to 300 ms)
+        page.wait_for_timeout(400)
+        found["overflow"] = page.evaluate(_OVERFLOW)
         found["external"], found["failed"] = list(external), list(failed)
         return found
     finally:
@@ -247,10 +264,10 @@ def test_every_frame_is_there_and_the_lab_page_stays_small():
 @pytest.mark.parametrize("page_path", ALL_PAGES)
 def test_axe_finds_no_wcag21_aa_violation(visits, page_path, mode):
     require(AXE_JS.exists(), "axe-core is not installed (npm ci)")
-    v = visits(page_path, "desktop" if mode == "light" else "dark")
-    # the page really is in the mode under test (the theme reads the reader's stored choice)
-    assert v["theme"] == mode
-    assert v["axe"] == [], f"{page_path} ({mode}): " + "; ".join(v["axe"])
+    v = visits(page_path)
+    # the page really is in the mode under test (the stored choice, then the theme's button)
+    assert v[f"theme_{mode}"] == mode
+    assert v[f"axe_{mode}"] == [], f"{page_path} ({mode}): " + "; ".join(v[f"axe_{mode}"])
 
 
 def test_root_redirect_is_a_labelled_page():
@@ -293,7 +310,7 @@ _OVERFLOW = """() => {
 
 @pytest.mark.parametrize("page_path", ALL_PAGES)
 def test_no_horizontal_overflow_on_a_390_px_phone(visits, page_path):
-    r = visits(page_path, "phone")["overflow"]
+    r = visits(page_path)["overflow"]
     assert r["page"] <= r["W"], f"{page_path}: the page is {r['page']} px wide on a {r['W']} px screen"
     assert r["sticking"] == [], f"{page_path}: cut off at {r['W']} px: {r['sticking']}"
     assert r["unreachable"] == [], f"{page_path}: scroll boxes without a keyboard stop: {r['unreachable']}"

@@ -6,7 +6,9 @@ kernel.  Before the run a one-line notice says numbers are still to come; after
 it, no ``{glue``, ``{cite``, ``{eval}``, unevaluated ``num.…`` / ``cite.…``
 expression or evaluation error may remain in any Markdown cell, and every
 exercise shows the id its ``check`` takes.  One JupyterLab serves all chapters;
-its notebook windowing is off so that every cell is attached to the page and read.
+its notebook windowing is off so that every cell is attached to the page and read. The
+application is loaded once; each chapter is opened in it (JupyterLab's ``docmanager:open``)
+after the previous one is saved and closed, as a student goes from one chapter to the next.
 """
 
 import json
@@ -36,15 +38,33 @@ def lab(tmp_path_factory):
     settings = tmp / ".config" / "lab" / "user-settings" / "@jupyterlab" / "notebook-extension"
     settings.mkdir(parents=True)
     (settings / "tracker.jupyterlab-settings").write_text(json.dumps({"windowingMode": "none"}))
-    with running_jupyterlab(tmp) as (base, token), launched_browser() as browser:
-        yield base, token, browser
+    with running_jupyterlab(tmp, expose_app=True) as (base, token), launched_browser() as browser:
+        page = browser.new_page(viewport={"width": 1300, "height": 1000})
+        page.goto(f"{base}/lab/workspaces/chapters?reset&token={token}")
+        page.wait_for_function("() => window.jupyterapp && window.jupyterapp.started", timeout=90_000)
+        page.evaluate("() => window.jupyterapp.started")
+        try:
+            yield base, token, page
+        finally:
+            page.close()
 
 
-def _open_in_own_workspace(page, base, token, name):
-    """Open ``name`` alone, in a workspace of its own (a shared one would reopen earlier chapters)."""
-    workspace = name.split("_")[0]
-    page.goto(f"{base}/lab/workspaces/ch{workspace}/tree/{name}?reset&token={token}")
-    page.wait_for_selector(".jp-NotebookPanel", timeout=90_000)
+_OPEN = """async (name) => {
+    const app = window.jupyterapp;
+    await app.restored;
+    if (app.shell.currentWidget) await app.commands.execute('docmanager:save');
+    await app.commands.execute('application:close-all');
+    await app.commands.execute('docmanager:open', {path: name});
+}"""
+
+
+def _open_alone(page, name):
+    """Open ``name`` in the running JupyterLab, every other document closed (and saved, so that
+    no dialog asks), and wait until its kernel is idle."""
+    page.evaluate(_OPEN, name)
+    page.wait_for_function("(n) => { const w = window.jupyterapp.shell.currentWidget;"
+                           " return w && w.context && w.context.path === n; }", arg=name, timeout=90_000)
+    assert page.locator(".jp-NotebookPanel").count() == 1
     page.wait_for_selector(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-Notebook-ExecutionIndicator[data-status='idle']",
                            timeout=90_000)
 
@@ -64,10 +84,9 @@ def _markdown_text(page):
 
 @pytest.mark.parametrize("name", CHAPTERS)
 def test_chapter_shows_numbers_not_markup_after_run_all(lab, name):
-    base, token, browser = lab
-    page = browser.new_page(viewport={"width": 1300, "height": 1000})
+    base, token, page = lab
     try:
-        _open_in_own_workspace(page, base, token, name)
+        _open_alone(page, name)
         page.locator(".jp-MarkdownCell").first.wait_for(timeout=60_000)
         if "{eval}" in (ROOT / "book" / name).read_text():
             try:
@@ -94,5 +113,4 @@ def test_chapter_shows_numbers_not_markup_after_run_all(lab, name):
         for t in titles:
             assert re.search(rf"\b{chapter}\.\d+\b", t.split("\n")[0]), f"{name}: exercise title without its id: {t[:80]}"
     finally:
-        page.close()
         _shut_down_kernels(base, token)

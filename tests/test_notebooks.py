@@ -126,9 +126,13 @@ def _nbval(path, cwd):
 
 
 def test_nbval_fails_when_a_model_parameter_changes(tmp_path):
+    """A course's CI runs the chapters through nbval (`make nbval`): chapter 3 with one design
+    parameter changed runs there with every cell passing but the hidden check, which fails.
+
+    (The unchanged chapters are run by the book build, which fails on an error in any cell; one
+    nbval run here shows nbval runs a chapter and bites, without running every chapter twice.)
+    """
     original = BOOK / "03_pd_design.ipynb"
-    good = tmp_path / "good.ipynb"
-    shutil.copy(original, good)
     nb = json.loads(original.read_text())
     changed = 0
     for cell in nb["cells"]:
@@ -140,10 +144,13 @@ def test_nbval_fails_when_a_model_parameter_changes(tmp_path):
     assert changed == 1
     bad = tmp_path / "bad.ipynb"
     bad.write_text(json.dumps(nb))
-    ok = _nbval(good, tmp_path)
-    assert ok.returncode == 0, ok.stdout[-2000:]
     failed = _nbval(bad, tmp_path)
-    assert failed.returncode != 0 and "AssertionError" in failed.stdout
+    code_cells = sum(c["cell_type"] == "code" for c in nb["cells"])
+    summary = failed.stdout.strip().splitlines()[-1]
+    assert failed.returncode == 1 and "AssertionError" in failed.stdout, failed.stdout[-2000:]
+    # every cell ran under nbval; only the last one, the hidden check, failed
+    assert re.search(rf"\b1 failed, {code_cells - 1} passed\b", summary), summary
+    assert f"::Cell {code_cells - 1}" in failed.stdout, failed.stdout[-2000:]
 
 
 READABLE = [p for p in NOTEBOOKS if not p.name.startswith("11_")]
