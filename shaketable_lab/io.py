@@ -1,21 +1,19 @@
-"""CSV in and out: simulation records and measurements from a real table.
+"""CSV out, and the checks of the paths files are read from and written to.
 
-A measurement file has a header row, a time column ``t`` in seconds with
-uniform, increasing stamps, and numeric columns (``simulate --csv`` writes
-``t,r,x,y,i``).  :func:`read_record` checks all of that and says what is
-wrong in one sentence; :func:`write_record` writes to a temporary file and
-renames it, so a failed write never leaves half a file behind.
+:class:`Record` is a table of samples held in memory (a mystery table's run, a measurement on
+its time grid); :func:`write_record` writes one to a temporary file and renames it, so a failed
+write never leaves half a file behind (``simulate --csv`` writes ``t,r,x,y,i``). Files are read
+by one reader, :func:`shaketable_lab.measurements.read_measurement`, which reads what the
+library writes as well as what a lab's logger exports.
 """
 
 from __future__ import annotations
 
-import csv
 import errno
 import os
 import stat
 import tempfile
 from dataclasses import dataclass
-from decimal import Decimal
 from pathlib import Path
 
 import numpy as np
@@ -24,10 +22,9 @@ from shaketable_lab import _validate
 
 EPOCH_S = 1e6
 """A first time stamp beyond this, s (11.6 days), is a clock time: ``t`` is referred to it
-(CSV records here, measured records in :mod:`shaketable_lab.measurements`)."""
-_EPOCH_S = EPOCH_S
+(:mod:`shaketable_lab.measurements`)."""
 
-__all__ = ["EPOCH_S", "Record", "read_record", "write_record", "write_csv", "write_simulation_csv",
+__all__ = ["EPOCH_S", "Record", "write_record", "write_csv", "write_simulation_csv",
            "check_output_path", "check_input_file", "describe_path"]
 
 
@@ -73,86 +70,6 @@ class Record:
             raise ValueError(f"{self.path}: no column {name!r}; the columns are "
                              f"{', '.join(self.columns)}")
         return self.columns[name]
-
-
-def read_record(path, *, uniform_rtol: float = 1e-4) -> Record:
-    """Read and validate a CSV record.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-    uniform_rtol : float
-        Largest allowed deviation of a time step from the mean step, relative.
-
-    Returns
-    -------
-    Record
-
-    Raises
-    ------
-    ValueError
-        Missing or unreadable file, no header row, no ``t`` column, a
-        non-numeric, NaN or infinite value, fewer than 3 rows, or time
-        stamps that are not increasing and uniform.
-    """
-    path = check_input_file(path, "a CSV file")
-    try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            reader = csv.reader(fh)
-            header = next(reader, None)
-            rows = list(reader)
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise ValueError(f"{path}: cannot be read as CSV ({exc})") from None
-    if not header:
-        raise ValueError(f"{path}: the file is empty")
-    header = [h.strip() for h in header]
-    if all(_is_number(h) for h in header):
-        raise ValueError(f"{path}: the first row must be a header naming the columns "
-                         "(for example t,r,x,y,i), got numbers")
-    if len(set(header)) != len(header) or any(h == "" for h in header):
-        raise ValueError(f"{path}: the header must name every column once, got {','.join(header)}")
-    if "t" not in header:
-        raise ValueError(f"{path}: no time column 't' in the header ({','.join(header)})")
-    data = np.empty((len(rows), len(header)))
-    t_col = header.index("t")
-    t0_text = rows[0][t_col].strip() if rows and len(rows[0]) == len(header) else ""
-    epoch = _is_number(t0_text) and abs(float(t0_text)) > _EPOCH_S
-    for n, row in enumerate(rows, start=2):
-        if len(row) != len(header):
-            raise ValueError(f"{path}: line {n} has {len(row)} fields, the header has {len(header)}")
-        for j, cell in enumerate(row):
-            try:
-                # clock stamps are referred to the first stamp exactly (in decimal), so that
-                # the float spacing near 1.7e9 s does not read as jitter
-                data[n - 2, j] = (float(Decimal(cell.strip()) - Decimal(t0_text))
-                                  if epoch and j == t_col else float(cell))
-            except (ValueError, ArithmeticError):
-                raise ValueError(f"{path}: line {n}, column {header[j]!r}: "
-                                 f"{cell!r} is not a number") from None
-    if not np.all(np.isfinite(data)):
-        n, j = np.argwhere(~np.isfinite(data))[0]
-        raise ValueError(f"{path}: line {n + 2}, column {header[j]!r}: NaN or infinite values "
-                         "are not allowed")
-    if data.shape[0] < 3:
-        raise ValueError(f"{path}: at least 3 rows of samples are needed, got {data.shape[0]}")
-    columns = {h: data[:, j] for j, h in enumerate(header)}
-    dt = np.diff(columns["t"])
-    if np.any(dt <= 0):
-        n = int(np.argmax(dt <= 0)) + 3
-        raise ValueError(f"{path}: time stamps must increase; line {n} does not")
-    mean_dt = (columns["t"][-1] - columns["t"][0]) / (dt.size)
-    if np.max(np.abs(dt - mean_dt)) > uniform_rtol * mean_dt:
-        raise ValueError(f"{path}: time stamps must be uniform; steps range from "
-                         f"{dt.min():.6g} s to {dt.max():.6g} s")
-    return Record(columns, 1.0 / mean_dt, path)
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def check_input_file(path, kind: str = "a file") -> str:

@@ -219,12 +219,12 @@ def test_table_stii_json_reports_the_real_table():
 def test_each_real_table_option_alone(tmp_path):
     import numpy as np
 
-    from shaketable_lab.io import read_record
+    from shaketable_lab.measurements import read_measurement
 
     csv = tmp_path / "q.csv"
     code, out, err = run("simulate", "--encoder-counts", "1024", "--periods", "2", "--csv", str(csv))
     assert code == 0, err
-    y = read_record(csv).column("y")
+    y = read_measurement(csv).column("y")
     np.testing.assert_allclose(y / (0.0127 / 1024), np.round(y / (0.0127 / 1024)), atol=1e-6)
     assert "encoder: position rounded to 12.4 µm" in out
     code, out, _ = run("simulate", "--current-limit", "4", "--periods", "2")
@@ -273,7 +273,7 @@ def test_real_table_bad_input_one_line_exit_2(argv, match):
 def test_experiment_writes_the_same_record_as_the_library(tmp_path):
     import numpy as np
 
-    from shaketable_lab.io import read_record
+    from shaketable_lab.measurements import read_measurement
     from shaketable_lab.simulation.mystery import MysteryTable
 
     csv = tmp_path / "m.csv"
@@ -282,7 +282,7 @@ def test_experiment_writes_the_same_record_as_the_library(tmp_path):
     assert code == 0, err
     d = json.loads(out)
     assert d["columns"] == ["t", "r", "y", "i"] and d["n_samples"] == 15_000 and "hidden" not in d
-    rec = read_record(csv)
+    rec = read_measurement(csv)
     lib = MysteryTable(7).run(ff_gain=1.0, f0_hz=2.0, amplitude_m=0.02, periods=3)
     np.testing.assert_allclose(rec.column("y"), lib.column("y"), rtol=1e-11, atol=1e-15)
     assert csv.read_text().splitlines()[0] == "t,r,y,i"

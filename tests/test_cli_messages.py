@@ -169,12 +169,14 @@ def test_analyze_scale_that_would_overflow_is_refused(tmp_path):
 
 
 def test_epoch_stamps_are_uniform(tmp_path):
-    from shaketable_lab.io import read_record
+    from shaketable_lab.measurements import read_measurement
 
     path = write(tmp_path / "e.csv", {"r": R, "y": R}, t=1.7e9 + np.arange(T.size) / FS,
                  fmt="{:.3f}")
-    rec = read_record(path)
-    assert rec.fs_hz == pytest.approx(FS, rel=1e-12) and rec.t[0] == 0.0
+    rec = read_measurement(path).record
+    # parsed as float64, stamps near 1.7e9 s are each off by up to 1.2e-7 s (half their spacing):
+    # the fitted grid's rate is right to ~1e-10 and it starts within that rounding of t = 0
+    assert rec.fs_hz == pytest.approx(FS, rel=1e-9) and abs(rec.t[0]) < 1.2e-7
     proc = cli(tmp_path, "analyze", path.name, "--f0", "1", "--json")
     assert proc.returncode == 0, proc.stderr
     assert json.loads(proc.stdout)["fs_hz"] == pytest.approx(FS, rel=1e-9)

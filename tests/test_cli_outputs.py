@@ -193,14 +193,14 @@ def test_real_table_lines_list_a_velocity_limit():
 # --- experiment ---------------------------------------------------------------------------------
 
 def test_experiment_json_and_text_recomputed_from_its_csv(here):
-    from shaketable_lab.io import read_record
+    from shaketable_lab.measurements import read_measurement
 
     argv = ("experiment", "--mystery", "5", "--ff", "1.5", "--f0", "2", "--amplitude", "0.03",
             "--periods", "2", "--repeat", "1", "--csv", "m.csv")
     status, out, err = run(*argv, "--json")
     assert status == 0, err
     d = json.loads(out)
-    rec = read_record(here / "m.csv")
+    rec = read_measurement(here / "m.csv").record
     r, y, i = rec.column("r"), rec.column("y"), rec.column("i")
     assert set(d) == {"mystery", "ff_gain", "f0_hz", "amplitude_m", "periods", "repeat", "fs_hz",
                       "n_samples", "columns", "rms_measured_error_m", "peak_current_a", "csv"}
@@ -269,7 +269,7 @@ def elcentro_command():
 
 
 def test_replay_json_keys_and_errors_from_its_csv(here):
-    from shaketable_lab.io import read_record
+    from shaketable_lab.measurements import read_measurement
 
     status, out, err = run(*ELCENTRO, "--csv", "r.csv", "--json")
     assert status == 0, err
@@ -279,7 +279,7 @@ def test_replay_json_keys_and_errors_from_its_csv(here):
         ("El Centro 1940 NS", "r.csv", "PD", [])
     assert set(d["spectrum"]) == {"periods_s", "damping", "target_psa_g", "achieved_psa_g",
                                   "ratio_min", "ratio_max"}
-    rec = read_record(here / "r.csv")
+    rec = read_measurement(here / "r.csv").record
     e = rec.column("command") - rec.column("x")
     assert d["rms_error_m"] == pytest.approx(float(np.sqrt(np.mean(e ** 2))), rel=1e-9)
     assert d["peak_error_m"] == pytest.approx(float(np.max(np.abs(e))), rel=1e-9)

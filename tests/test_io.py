@@ -1,9 +1,5 @@
-"""The CSV reader and writer and the path checks of :mod:`shaketable_lab.io`.
-
-Reading (:func:`~shaketable_lab.io.read_record`): round trips, the exact one-sentence messages
-(the line a NaN is on, a header with no samples, a first row short of the time column, a header
-naming a column twice or leaving one unnamed quoted back as written, a folder "is a folder, not
-a CSV file", a FIFO named), UTF-8 whatever the locale.
+"""The CSV writer and the path checks of :mod:`shaketable_lab.io` (files are read by
+:func:`shaketable_lab.measurements.read_measurement`, tested in ``test_measurements_reading.py``).
 
 Paths: :func:`~shaketable_lab.io.check_input_file` expects "a file" unless told;
 :func:`~shaketable_lab.io.describe_path` has exact words for a link to nothing and for a socket;
@@ -36,47 +32,22 @@ from fs_support import assert_one_hidden_probe_removed, umask, unlinks_seen
 import shaketable_lab.io as sio
 from shaketable_lab import simulate
 from shaketable_lab._validate import ParameterTypeError
-from shaketable_lab.io import (check_input_file, check_output_path, describe_path, read_record,
+from shaketable_lab.io import (check_input_file, check_output_path, describe_path,
                                write_csv, write_record, write_simulation_csv)
-from shaketable_lab.simulation import simulate
+from shaketable_lab.measurements import read_measurement
 
 
-def test_round_trip(tmp_path):
-    res = simulate(periods=2, noise_m=1e-5)
-    path = tmp_path / "run.csv"
-    write_simulation_csv(path, res)
-    assert path.read_text().splitlines()[0] == "t,r,x,y,i"
-    rec = read_record(path)
-    assert rec.fs_hz == pytest.approx(10_000.0, rel=1e-9)
-    np.testing.assert_allclose(rec.column("y"), res.y, rtol=1e-11, atol=1e-15)
-
-
-@pytest.mark.parametrize("text, match", [
-    ("", "empty"),
-    ("1,2,3\n4,5,6\n", "header"),
-    ("a,b\n1,2\n3,4\n5,6\n", "time column 't'"),
-    ("t,y\n0,1\n0.1,x\n0.2,3\n", "not a number"),
-    ("t,y\n0,1\n0.1,nan\n0.2,3\n", "NaN or infinite"),
-    ("t,y\n0,1\n0.1,inf\n0.2,3\n", "NaN or infinite"),
-    ("t,y\n0,1\n0.2,2\n0.1,3\n0.3,3\n", "increase"),
-    ("t,y\n0,1\n0.1,2\n0.3,3\n0.4,3\n", "uniform"),
-    ("t,y\n0,1\n0.1,2,3\n", "fields"),
-    ("t,y\n0,1\n", "at least 3"),
-])
-def test_bad_files(tmp_path, text, match):
-    path = tmp_path / "bad.csv"
-    path.write_text(text)
-    with pytest.raises(ValueError, match=match):
-        read_record(path)
-
-
-def test_missing_file_and_column(tmp_path):
-    with pytest.raises(ValueError, match="no such file"):
-        read_record(tmp_path / "nope.csv")
-    path = tmp_path / "ok.csv"
-    path.write_text("t,y\n0,1\n0.1,2\n0.2,3\n")
-    with pytest.raises(ValueError, match="no column 'r'"):
-        read_record(path).column("r")
+@contextmanager
+def _ascii_locale():
+    """LC_CTYPE = C for the block, so that a default text encoding would be ASCII."""
+    saved = locale.setlocale(locale.LC_CTYPE)
+    try:
+        locale.setlocale(locale.LC_CTYPE, "C")
+        if locale.getpreferredencoding(False).lower().replace("-", "") == "utf8":
+            pytest.skip("this Python uses UTF-8 whatever the locale")
+        yield
+    finally:
+        locale.setlocale(locale.LC_CTYPE, saved)
 
 
 def test_write_is_atomic(tmp_path):
@@ -87,30 +58,18 @@ def test_write_is_atomic(tmp_path):
         write_record(tmp_path / "no" / "x.csv", {"t": np.arange(3)})
 
 
-def test_record_to_csv_round_trip(tmp_path):
-    res = simulate(periods=1, noise_m=1e-5)
-    path = tmp_path / "run.csv"
-    write_simulation_csv(path, res)
-    rec = read_record(path)
-    again = tmp_path / "again.csv"
-    rec.to_csv(again)
-    assert again.read_text() == path.read_text()
-    with pytest.raises(ValueError, match="does not exist"):
-        rec.to_csv(tmp_path / "no" / "x.csv")
-
-
 def test_overwriting_a_csv_needs_no_posix_only_call(tmp_path, monkeypatch):
     """Windows has no os.geteuid / os.chown: replacing an existing CSV must not need them."""
     import os
 
-    from shaketable_lab.io import read_record, write_record
+    from shaketable_lab.io import write_record
 
     target = tmp_path / "run.csv"
     write_record(target, {"t": [0.0, 0.001, 0.002], "y": [1.0, 2.0, 3.0]})
     monkeypatch.delattr(os, "geteuid", raising=False)
     monkeypatch.delattr(os, "chown", raising=False)
     write_record(target, {"t": [0.0, 0.001, 0.002], "y": [3.0, 4.0, 5.0]})
-    assert list(read_record(target).column("y")) == [3.0, 4.0, 5.0]
+    assert list(read_measurement(target).column("y")) == [3.0, 4.0, 5.0]
 
 
 # --- contracts: defaults, messages and forwarded keywords ---
@@ -149,84 +108,6 @@ def test_write_csv_refuses_columns_of_different_lengths():
     with pytest.raises(ValueError) as info:
         write_csv(io.StringIO(), {"a": np.zeros(3), "b": np.zeros(4)})
     assert str(info.value) == "all columns must be 1-D arrays of one length"
-
-
-# ---------------------------------------------------------------------------------------------
-# reading: exact messages, UTF-8 whatever the locale
-
-
-def test_a_nan_is_reported_on_its_own_line(tmp_path):
-    path = tmp_path / "nan.csv"
-    path.write_text("t,y\n0,1\n0.1,2\n0.2,nan\n0.3,4\n")  # the NaN is on line 4 of the file
-    with pytest.raises(ValueError) as info:
-        read_record(path)
-    assert str(info.value) == f"{path}: line 4, column 'y': NaN or infinite values are not allowed"
-
-
-def test_a_header_without_samples_asks_for_rows(tmp_path):
-    path = tmp_path / "header.csv"
-    path.write_text("t,y\n")
-    with pytest.raises(ValueError) as info:
-        read_record(path)
-    assert str(info.value) == f"{path}: at least 3 rows of samples are needed, got 0"
-
-
-def test_a_first_row_short_of_the_time_column_is_counted(tmp_path):
-    path = tmp_path / "short.csv"
-    path.write_text("y,t\n1\n2,0.1\n3,0.2\n")  # the time column is the second one
-    with pytest.raises(ValueError) as info:
-        read_record(path)
-    assert str(info.value) == f"{path}: line 2 has 1 fields, the header has 2"
-
-
-@contextmanager
-def _ascii_locale():
-    """LC_CTYPE = C for the block, so that a default text encoding would be ASCII."""
-    saved = locale.setlocale(locale.LC_CTYPE)
-    try:
-        locale.setlocale(locale.LC_CTYPE, "C")
-        if locale.getpreferredencoding(False).lower().replace("-", "") == "utf8":
-            pytest.skip("this Python uses UTF-8 whatever the locale")
-        yield
-    finally:
-        locale.setlocale(locale.LC_CTYPE, saved)
-
-
-def test_a_utf8_file_is_read_whatever_the_locale(tmp_path):
-    path = tmp_path / "units.csv"
-    path.write_bytes("t,x_µm\n0,1\n0.1,2\n0.2,3\n".encode("utf-8"))
-    with _ascii_locale():
-        rec = read_record(path)
-    assert list(rec.columns) == ["t", "x_µm"]
-    np.testing.assert_array_equal(rec.column("x_µm"), [1.0, 2.0, 3.0])
-
-
-def test_read_record_of_a_folder_says_it_is_not_a_csv_file(tmp_path):
-    """A folder is named as such, and what was expected is "a CSV file"."""
-    folder = tmp_path / "run.csv"
-    folder.mkdir()
-    with pytest.raises(ValueError) as info:
-        read_record(folder)
-    assert str(info.value) == f"{folder}: is a folder, not a CSV file"
-
-
-@pytest.mark.parametrize("header", ["t,x,x", "t,,x", "t,t"])
-def test_read_record_header_naming_a_column_twice_is_quoted_back(tmp_path, header):
-    """A repeated or empty column name: the message quotes the header, comma-separated."""
-    path = tmp_path / "bad.csv"
-    path.write_text(header + "\n" + "\n".join(",".join(["0"] * 3) for _ in range(4)) + "\n",
-                    encoding="utf-8")
-    with pytest.raises(ValueError) as info:
-        read_record(path)
-    assert str(info.value) == f"{path}: the header must name every column once, got {header}"
-
-
-def test_reading_a_folder_or_a_fifo_says_what_it_is(tmp_path):
-    os.mkfifo(tmp_path / "p")
-    with pytest.raises(ValueError, match="is a folder"):
-        sio.read_record(tmp_path)
-    with pytest.raises(ValueError, match="named pipe"):
-        sio.read_record(tmp_path / "p")
 
 
 # ---------------------------------------------------------------------------------------------

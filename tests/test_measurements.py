@@ -701,3 +701,26 @@ def test_a_sweep_whose_best_gain_is_its_last_steps_one_grid_step_beyond():
     res = tune_from_records([record(f, 3e-4 * (1.5 - f)) for f in gains], gains, f0_hz=1.0)
     assert res.band is None and res.ff_opt == 1.0
     assert res.next_ff == (0.75, 1.5)
+
+
+def test_input_distortion_is_judged_beyond_the_noise_the_differences_estimate():
+    """The input's white noise is estimated from first differences (their MAD over sqrt(2)): a
+    third harmonic of 2 % of the sine's RMS under noise of 3 % is named a distortion (limit 1 %),
+    and the same noise alone is not. An estimate off by sqrt(2) either way hides one or the other."""
+    rng = np.random.default_rng(20261222)
+    t = np.arange(20_000) / FS
+    a = 0.1
+    sine = a * np.cos(2 * np.pi * F0 * t)
+    noise = rng.normal(0.0, 0.03 * a / np.sqrt(2), t.size)  # RMS: 3 % of the sine's
+    third = 0.02 * a * np.cos(3 * 2 * np.pi * F0 * t)       # RMS: 2 % of the sine's
+    y = 0.5 * sine + 1e-3 * np.cos(3 * 2 * np.pi * F0 * t + 0.3)
+
+    def kinds(u):
+        res = analyze_measurement(Measurement(t, {"r": u, "y": y}, FS, "synthetic"), f0_hz=F0)
+        return {w["kind"]: w["message"] for w in res.warnings}
+
+    assert "input_not_sinusoid" not in kinds(sine + noise)
+    found = kinds(sine + third + noise)
+    assert "input_not_sinusoid" in found
+    shown = float(re.search(r"by ([\d.]+) %", found["input_not_sinusoid"]).group(1))
+    assert shown == pytest.approx(2.0, rel=0.1)  # the distortion, with the noise taken out

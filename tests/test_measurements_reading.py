@@ -303,3 +303,78 @@ def test_a_mat_file_is_sized_before_it_is_loaded(tmp_path, monkeypatch):
     monkeypatch.setattr(sio, "loadmat", lambda *a, **k: pytest.fail("loadmat ran"))
     with pytest.raises(ValueError, match=r"zeros.mat \(8e\+06 numbers in 1 variables\) would need"):
         read_measurement(path)
+
+
+# --- the library's own CSV (simulate --csv) read back: one reader for every file ---------------
+
+
+def test_a_simulation_csv_reads_back_to_twelve_digits(tmp_path):
+    from shaketable_lab.io import write_simulation_csv
+    from shaketable_lab.simulation import simulate
+
+    res = simulate(periods=2, noise_m=1e-5)
+    path = tmp_path / "run.csv"
+    write_simulation_csv(path, res)
+    assert path.read_text().splitlines()[0] == "t,r,x,y,i"
+    m = read_measurement(path)
+    assert m.fs_hz == pytest.approx(10_000.0, rel=1e-9) and m.notes == ()
+    # written with %.12g: 12 significant digits, so 1e-11 relative
+    np.testing.assert_allclose(m.column("y"), res.y, rtol=1e-11, atol=1e-15)
+    again = tmp_path / "again.csv"
+    m.record.to_csv(again)  # the same samples on their grid write the same text
+    assert again.read_text() == path.read_text()
+
+
+@pytest.mark.parametrize("text, match", [
+    ("", "the file is empty"),
+    ("1,2,3\n4,5,6\n", "must be a header naming the columns"),
+    ("a,b\n1,2\n3,4\n5,6\n", "no time column"),
+    ("t,y\n0,1\n0.1,x\n0.2,3\n", "line 3, column 'y': 'x' is not a number"),
+    ("t,y\n0,1\n0.1,2\n0.2,nan\n0.3,4\n", "line 4, column 'y': .*infinite values are not allowed"),
+    ("t,y\n0,1\n0.1,inf\n0.2,3\n", "line 3, column 'y': inf; NaN"),
+    ("t,y\n0,1\n0.2,2\n0.1,3\n0.3,3\n", "must increase; line 4"),
+    ("t,y\n0,1\n0.1,2\n0.3,3\n0.4,3\n", "gap in the time stamps after t = 0.1 s"),
+    ("t,y\n0,1\n0.1,2,3\n", "line 3 has 3 fields, the header has 2"),
+    ("t,y\n0,1\n", "at least 3 rows of samples are needed, got 1"),
+    ("t,y\n", "no rows of samples after the header"),
+    # the first row is the short one: the engine takes its width from it, the line is still right
+    ("y,t\n1\n2,0.1\n3,0.2\n", "line 2 has 1 fields, the header has 2"),
+    ("t,x,x\n0,0,0\n1,0,0\n2,0,0\n3,0,0\n", r"the header must name every column once, got t\|x\|x"),
+    ("t,,x\n0,0,0\n1,0,0\n2,0,0\n3,0,0\n", r"every column once, got t\|\|x"),
+])
+def test_a_defective_file_is_refused_naming_its_line(tmp_path, text, match):
+    path = tmp_path / "bad.csv"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=match) as info:
+        read_measurement(path)
+    assert str(info.value).startswith(f"{path}: ")
+
+
+def test_a_missing_file_and_column_are_named(tmp_path):
+    with pytest.raises(ValueError, match="no such file"):
+        read_measurement(tmp_path / "nope.csv")
+    path = tmp_path / "ok.csv"
+    path.write_text("t,y\n0,1\n0.1,2\n0.2,3\n")
+    with pytest.raises(ValueError, match="no column 'r'"):
+        read_measurement(path).column("r")
+
+
+def test_a_fifo_is_named_and_not_opened(tmp_path):
+    os.mkfifo(tmp_path / "p")
+    with pytest.raises(ValueError, match=r"is a named pipe \(FIFO\), not a file"):
+        read_measurement(tmp_path / "p")
+
+
+def test_a_utf8_file_is_read_whatever_the_locale(tmp_path):
+    import locale
+
+    path = tmp_path / "units.csv"
+    path.write_bytes("t,x_µm\n0,1\n0.1,2\n0.2,3\n".encode("utf-8"))
+    saved = locale.setlocale(locale.LC_CTYPE)
+    try:
+        locale.setlocale(locale.LC_CTYPE, "C")
+        m = read_measurement(path)
+    finally:
+        locale.setlocale(locale.LC_CTYPE, saved)
+    assert m.names == ["x_µm"]
+    np.testing.assert_array_equal(m.column("x_µm"), [1.0, 2.0, 3.0])

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from shaketable_lab import simulate
-from shaketable_lab.io import read_record
+from shaketable_lab.measurements import read_measurement
 from shaketable_lab.model.plant import PlantParameters
 from shaketable_lab.model.tables import SHAKE_TABLE_II
 from shaketable_lab.model.control_design import design_pd
@@ -101,7 +101,7 @@ def test_to_csv_round_trip(tmp_path):
     rec = MysteryTable(2).run(periods=1)
     path = tmp_path / "m.csv"
     rec.to_csv(path)
-    back = read_record(path)
+    back = read_measurement(path).record
     assert list(back.columns) == ["t", "r", "y", "i"] and back.fs_hz == pytest.approx(1e4)
     for name in "tryi":
         np.testing.assert_allclose(back.column(name), rec.column(name), rtol=1e-11, atol=1e-15)

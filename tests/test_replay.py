@@ -253,3 +253,26 @@ def test_a_fitted_command_leaves_the_break_away_current_under_the_limit():
     needed = PAPER_PLANT.K_f * float(np.max(np.abs(cmd.acceleration_m_s2)))
     assert needed == pytest.approx(0.9 * (5.0 - 3.0), rel=1e-9)
     assert cmd.peak_displacement_m < 0.9 * 0.5  # the stroke did not bind
+
+
+@pytest.mark.parametrize("ratio", [0.5, 0.8, 2.0])
+def test_the_baseline_high_pass_is_a_zero_phase_4th_order_butterworth(ratio):
+    """A sine of acceleration at ``ratio`` times the corner comes out scaled by the squared
+    magnitude of scipy's analog 4th-order Butterworth high-pass (a forward-backward pass), with
+    no phase shift: 1/257 an octave below the corner, 0.996 an octave above."""
+    from scipy import signal
+
+    from shaketable_lab.earthquakes.command import _derivatives
+
+    fc, dt = 1.0, 0.01
+    f = ratio * fc
+    t = np.arange(int(400 / dt)) * dt
+    acc = np.sin(2 * np.pi * f * t)
+    _, _, filtered = _derivatives(acc, dt, highpass_hz=fc)
+    b, a = signal.butter(4, 2 * np.pi * fc, "highpass", analog=True)
+    gain = abs(signal.freqs(b, a, worN=[2 * np.pi * f])[1][0]) ** 2
+    mid = slice(t.size // 3, 2 * t.size // 3)  # away from the record's ends
+    fit = np.linalg.lstsq(np.column_stack([np.sin(2 * np.pi * f * t[mid]), np.cos(2 * np.pi * f * t[mid])]),
+                          filtered[mid], rcond=None)[0]
+    assert fit[0] == pytest.approx(gain, rel=1e-3)
+    assert abs(fit[1]) < 1e-3 * gain  # zero phase

@@ -233,3 +233,23 @@ def test_simulate_batch_friction_of_the_wrong_type_is_named():
         simulate_batch(friction="coulomb", **SHORT)
     assert str(info.value) == ("friction must be a Friction model, a list or tuple of them, or "
                                "None, got str")
+
+
+def test_simulate_and_simulate_batch_take_every_loop_option_by_its_name():
+    """Both hand their loop options to one validation by name: each option is a keyword of both,
+    and the same call gives the same run (the batch's one row is simulate's run)."""
+    import inspect
+
+    from shaketable_lab.simulation import simulate, simulate_batch
+    from shaketable_lab.simulation.run import _LOOP_OPTIONS
+
+    for f in (simulate, simulate_batch):
+        assert _LOOP_OPTIONS <= set(inspect.signature(f).parameters), f.__name__
+    options = dict(amplitude_m=0.03, f0_hz=2.0, periods=2, noise_m=2e-6, seed=5,
+                   derivative_cutoff_hz=300.0, ff_sign="measured", encoder_resolution_m=1e-6,
+                   current_limit_a=6.0, delay_samples=1)
+    one = simulate(ff_gain=1.5, **options)
+    row = simulate_batch([1.5], **options)
+    np.testing.assert_array_equal(row.y[0], one.y)
+    np.testing.assert_array_equal(row.i[0], one.i)
+    assert row.settings == one.settings

@@ -65,3 +65,21 @@ def test_spectrum_validation_and_interpolation():
         response_spectrum([0.0, 1.0, 0.0], None)
     with pytest.raises(ValueError, match="periods_s"):
         response_spectrum([0.0, 1.0, 0.0], 0.01, [0.0])
+
+
+def test_a_record_ending_in_a_pulse_counts_the_free_vibration_after_it():
+    """A record of zeros ending in a one-sample pulse (a triangle of half-width dt on the
+    piecewise-linear excitation): every oscillator reaches its peak a quarter period after the
+    record ends, the longest one 0.5 s later. Undamped, the free vibration's amplitude is the
+    pulse's Fourier transform over omega: SD = a dt sinc^2(omega dt / 2) / omega."""
+    dt, a_peak = 0.001, 1.0
+    a = np.zeros(1000)
+    a[-1] = a_peak
+    periods = np.array([0.05, 0.5, 2.0])
+    s = response_spectrum(a, dt, periods, damping=0.0)
+    w = 2 * np.pi / periods
+    x = w * dt / 2
+    sd = a_peak * dt * (np.sin(x) / x) ** 2 / w
+    # read at >= 40 samples per period: the sampled peak is within 1 - cos(pi/40) = 0.3 % below
+    np.testing.assert_allclose(s.peak_displacement, sd, rtol=4e-3)
+    np.testing.assert_allclose(s.psa_g, w**2 * sd, rtol=4e-3)

@@ -350,13 +350,14 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
         except pd.errors.ParserError as exc:
             m = re.search(r"Expected (\d+) fields in line (\d+), saw (\d+)", str(exc))
             if m:
-                raise ValueError(f"{path}: line {line_of(int(m.group(2)) - 1)} has {m.group(3)} "
-                                 f"fields, the header has {len(names)}") from None
+                expected, line, saw = (int(g) for g in m.groups())
+                # the C engine takes its width from the first row: when that row is the short
+                # one, the defect is there, not on the line the engine stopped at
+                row, fields = (0, expected) if expected != len(names) else (line - 1, saw)
+                raise ValueError(f"{path}: line {line_of(row)} has {fields} fields, the header "
+                                 f"has {len(names)}") from None
             raise ValueError(f"{path}: cannot be read ({' '.join(str(exc).split())})") from None
     if frame.shape[1] != len(names):
-        if frame.shape[1] > len(names):
-            raise ValueError(f"{path}: line {line_of(0)} has {frame.shape[1]} fields, the header "
-                             f"has {len(names)}")
         raise ValueError(f"{path}: line {line_of(0)} has {frame.shape[1]} fields, the header has "
                          f"{len(names)}")
     frame.columns = names

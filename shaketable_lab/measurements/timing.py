@@ -131,6 +131,10 @@ def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
     if abs(t0) > _EPOCH_S:
         notes.append(f"clock time stamps: t is referred to the first stamp {t0:.12g} s")
         t0 = 0.0
+    if jitter <= 1e-9:
+        # stamps on the grid to round-off: the first one anchors it (the fitted offset is a few
+        # float spacings, and a record read and written again would start at 2.2e-16 s, not 0)
+        offset = 0.0
     t0 += offset
     if jitter > 1e-6:
         notes.append(f"time stamps jitter by up to {100 * jitter:.3g} % of the sample period: "

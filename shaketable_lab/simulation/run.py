@@ -47,6 +47,7 @@ starts, as one beyond the memory budget is.
 
 from __future__ import annotations
 
+import inspect
 import math
 from typing import Sequence
 
@@ -107,6 +108,22 @@ def _run(settings: LoopSettings, seed: int | np.random.Generator, ff_gains: np.n
                              "overflowed): the loop's parameters are beyond what the model "
                              "can represent")
     return t, r, out
+
+_LOOP_OPTIONS = frozenset(inspect.signature(_loop_settings).parameters) - {"rows", "stored"}
+"""The loop's options, which :func:`simulate` and :func:`simulate_batch` take by the same names
+and hand to :func:`~shaketable_lab.simulation.settings._loop_settings` as they are."""
+
+
+def _validated_run(ff_gains: np.ndarray, frictions: list, store: tuple[str, ...],
+                   stribeck_substeps, lugre_substeps, loop: dict):
+    """Validate the substeps and the loop's options, check the run's work, run it: one path for
+    :func:`simulate` and :func:`simulate_batch`. Returns ``(settings, t, r, out)``."""
+    stribeck_substeps = _validate.whole_number("stribeck_substeps", stribeck_substeps, minimum=1)
+    lugre_substeps = _check_lugre_substeps(lugre_substeps)
+    settings, rng = _loop_settings(**loop, rows=ff_gains.size, stored=len(store))
+    _check_work(settings, frictions, stribeck_substeps, lugre_substeps)
+    t, r, out = _run(settings, rng, ff_gains, frictions, store, stribeck_substeps, lugre_substeps)
+    return settings, t, r, out
 
 
 def simulate(*, ff_gain: float = 0.0, friction: Friction | None = None,
@@ -214,19 +231,10 @@ def simulate(*, ff_gain: float = 0.0, friction: Friction | None = None,
     ff_gain = _validate.at_most("ff_gain", _validate.nonnegative("ff_gain", ff_gain),
                                 MAX_CURRENT_A, "A", "the model's current range")
     friction = _check_friction(friction)
-    stribeck_substeps = _validate.whole_number("stribeck_substeps", stribeck_substeps, minimum=1)
-    lugre_substeps = _check_lugre_substeps(lugre_substeps)
-    settings, rng = _loop_settings(plant=plant, gains=gains, reference=reference,
-                                   amplitude_m=amplitude_m, f0_hz=f0_hz, periods=periods,
-                                   duration_s=duration_s, fs_hz=fs_hz, noise_m=noise_m, seed=seed,
-                                   derivative_cutoff_hz=derivative_cutoff_hz,
-                                   acceleration_ff=acceleration_ff, ff_sign=ff_sign, table=table,
-                                   encoder_resolution_m=encoder_resolution_m,
-                                   current_limit_a=current_limit_a, delay_samples=delay_samples,
-                                   limits=limits, rows=1, stored=4)
-    _check_work(settings, [friction], stribeck_substeps, lugre_substeps)
-    t, r, out = _run(settings, rng, np.array([ff_gain]), [friction],
-                     ("x", "y", "i", "friction"), stribeck_substeps, lugre_substeps)
+    given = locals()  # the options as called (none of their names is rebound above)
+    loop = {name: given[name] for name in _LOOP_OPTIONS}
+    settings, t, r, out = _validated_run(np.array([ff_gain]), [friction], ("x", "y", "i", "friction"),
+                                         stribeck_substeps, lugre_substeps, loop)
     return SimulationResult(t, r, out["x"][0], out["y"][0], out["i"][0], out["friction"][0],
                             ff_gain, friction, settings, float(out["clipped_fraction"][0]))
 
@@ -298,17 +306,9 @@ encoder_resolution_m, current_limit_a, delay_samples, limits, lugre_substeps
         if len(frictions) != gains_arr.size:
             raise ValueError(f"friction has {len(frictions)} models but ff_gains has "
                              f"{gains_arr.size} values; give one of each per row")
-    stribeck_substeps = _validate.whole_number("stribeck_substeps", stribeck_substeps, minimum=1)
-    lugre_substeps = _check_lugre_substeps(lugre_substeps)
-    settings, rng = _loop_settings(plant=plant, gains=gains, reference=reference,
-                                   amplitude_m=amplitude_m, f0_hz=f0_hz, periods=periods,
-                                   duration_s=duration_s, fs_hz=fs_hz, noise_m=noise_m, seed=seed,
-                                   derivative_cutoff_hz=derivative_cutoff_hz,
-                                   acceleration_ff=acceleration_ff, ff_sign=ff_sign, table=table,
-                                   encoder_resolution_m=encoder_resolution_m,
-                                   current_limit_a=current_limit_a, delay_samples=delay_samples,
-                                   limits=limits, rows=gains_arr.size, stored=len(store))
-    _check_work(settings, frictions, stribeck_substeps, lugre_substeps)
-    t, r, out = _run(settings, rng, gains_arr, frictions, store, stribeck_substeps, lugre_substeps)
+    given = locals()  # the options as called (none of their names is rebound above)
+    loop = {name: given[name] for name in _LOOP_OPTIONS}
+    settings, t, r, out = _validated_run(gains_arr, frictions, store, stribeck_substeps,
+                                         lugre_substeps, loop)
     return BatchResult(t, r, out.get("x"), out.get("y"), out.get("i"),
                        gains_arr, tuple(frictions), settings, out["clipped_fraction"])
