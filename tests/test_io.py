@@ -30,10 +30,9 @@ import pytest
 from fs_support import assert_one_hidden_probe_removed, umask, unlinks_seen
 
 import shaketable_lab.io as sio
-from shaketable_lab import simulate
 from shaketable_lab._validate import ParameterTypeError
 from shaketable_lab.io import (check_input_file, check_output_path, describe_path,
-                               write_csv, write_record, write_simulation_csv)
+                               write_csv, write_record)
 from shaketable_lab.measurements import read_measurement
 
 
