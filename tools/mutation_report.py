@@ -63,6 +63,12 @@ def module_of(name: str) -> str:
     return re.split(r"\.x[ǁ_]", name, maxsplit=1)[0]
 
 
+def in_modules(name: str, modules) -> bool:
+    """Whether mutant ``name`` lies in one of ``modules`` (a module or a package of them)."""
+    m = module_of(name)
+    return any(m == p or m.startswith(p + ".") for p in modules)
+
+
 def table(found: dict, equivalent: dict) -> tuple[str, float]:
     """The Markdown table per module and the overall score."""
     by_module = defaultdict(Counter)
@@ -164,10 +170,16 @@ def main(argv=None) -> int:
     parser.add_argument("--results", type=Path, metavar="FILE",
                         help="read the first sample's statuses from saved `mutmut results --all "
                              "true` output (the fresh sample always reads the live results)")
+    parser.add_argument("--modules", metavar="A,B", default="",
+                        help="only the mutants of these modules (prefixes of the module names "
+                             "after shaketable_lab., e.g. earthquakes,measurements,model.tables)")
     parser.add_argument("--names", action="store_true",
                         help="print the sample's mutant names (for `mutmut run`) and stop")
     a = parser.parse_args(argv)
     found, equivalent = results(a.results), equivalents()
+    if a.modules:
+        prefixes = ["shaketable_lab." + m.strip() for m in a.modules.split(",") if m.strip()]
+        found = {name: st for name, st in found.items() if in_modules(name, prefixes)}
     if a.names:  # the sample's names, or every name without --sample
         print("\n".join(sample(found, a.sample, a.seed) if a.sample else sorted(found)))
         return 0
