@@ -378,3 +378,91 @@ def test_a_utf8_file_is_read_whatever_the_locale(tmp_path):
         locale.setlocale(locale.LC_CTYPE, saved)
     assert m.names == ["x_µm"]
     np.testing.assert_array_equal(m.column("x_µm"), [1.0, 2.0, 3.0])
+
+
+# --- the time column: stamps, a given rate, or none (issue 21's refused valid files) ---------
+
+def _write_rows(path, header, t_text, *columns):
+    path.write_text(header + "\n" + "".join(
+        ",".join([s] + [repr(float(c[i])) for c in columns]) + "\n" for i, s in enumerate(t_text)))
+    return path
+
+
+@pytest.mark.parametrize("jitter", [0.005, 0.009])
+def test_jitter_inside_the_limit_is_read_on_every_seed(tmp_path, jitter):
+    """Stamps jittered uniformly by up to 0.5 % / 0.9 % of the period (limit 1 %), 20,000 rows:
+    the median step alone drifts by whole periods over the record; the grid must not."""
+    for seed in range(12):
+        rng = np.random.default_rng(seed)
+        n, fs = 20_000, 1000.0
+        k = np.arange(n)
+        t = k / fs + rng.uniform(-jitter, jitter, n) / fs
+        r = np.sin(2 * np.pi * k / fs)
+        m = read_measurement(_write_rows(tmp_path / f"j{seed}.csv", "t,r", [f"{v:.9f}" for v in t], r))
+        assert m.fs_hz == pytest.approx(fs, rel=1e-6), seed
+        # measured from the fitted grid, which the jitter itself moves by a little
+        assert 0.9 * jitter < m.jitter <= 1.1 * jitter, (seed, m.jitter)
+        np.testing.assert_array_equal(m.column("r"), r)
+
+
+def test_stamps_rounded_coarser_than_the_period_take_the_rate_from_fs(tmp_path):
+    """1024 Hz with stamps written to 0.1 ms: 5 % of a period off the grid, so refused without
+    the rate (which the message now gives right, 0.9766 ms, and points to --fs); with it the
+    grid comes from the rate and a note says how far the stamps lie from it."""
+    fs, n = 1024.0, 4096
+    k = np.arange(n)
+    r = np.sin(2 * np.pi * 2 * k / fs)
+    path = _write_rows(tmp_path / "q.csv", "t,r", [f"{v:.4f}" for v in k / fs], r)
+    with pytest.raises(ValueError, match=r"sample period 0\.000976562 s off the grid.*--fs HZ"):
+        read_measurement(path)
+    m = read_measurement(path, fs_hz=fs)
+    assert m.fs_hz == fs and m.time_column is None and m.names == ["r"]
+    np.testing.assert_array_equal(m.t_s, k / fs)
+    (note,) = m.notes
+    worst = np.max(np.abs(np.round(k / fs, 4) * fs - k))  # the stamps' own rounding, in periods
+    assert f"within {100 * worst:.3g} % of a sample period" in note and "--fs 1024 Hz" in note
+
+
+def test_a_time_column_counting_samples_with_fs_is_a_grid_of_that_rate(tmp_path):
+    r = np.cos(2 * np.pi * np.arange(3000) / 1000.0)
+    path = _write_rows(tmp_path / "idx.csv", "Time,r", [str(i) for i in range(7, 3007)], r)
+    m = read_measurement(path, fs_hz=1000.0)
+    assert m.fs_hz == 1000.0 and m.notes == ("time column 'Time' counts samples: the grid comes "
+                                             "from --fs 1000 Hz",)
+    np.testing.assert_array_equal(m.t_s, np.arange(3000) / 1000.0)
+
+
+def test_a_gap_beside_a_given_rate_is_still_a_gap(tmp_path):
+    """A rate given beside stamps that miss a sample is no licence to slide the rest of the
+    record by a period: the stamps are used, and the gap is refused or filled."""
+    k = np.delete(np.arange(3000), 1500)
+    r = np.sin(2 * np.pi * k / 1000.0)
+    path = _write_rows(tmp_path / "g.csv", "t,r", [f"{v / 1000:.6f}" for v in k], r)
+    with pytest.raises(ValueError, match="gap in the time stamps after t = 1.499 s"):
+        read_measurement(path, fs_hz=1000.0)
+    m = read_measurement(path, fs_hz=1000.0, fill_gaps="interpolate")
+    assert m.gaps_filled == 1 and m.column("r")[1500] == pytest.approx(np.sin(2 * np.pi * 1.5), abs=1e-5)
+    with pytest.raises(ValueError, match=r"gives fs = 1000 Hz, not the --fs 1024 Hz.*--time none"):
+        read_measurement(path, fs_hz=1024.0, fill_gaps="interpolate")
+
+
+def test_a_dropped_text_time_column_leaves_the_grid_to_fs(tmp_path):
+    path = tmp_path / "ts.csv"
+    r = np.sin(2 * np.pi * np.arange(2000) / 1000.0)
+    path.write_text("Timestamp,r\n" + "".join(f"2026-01-01T00:00:{i / 1000:06.3f},{float(v)!r}\n"
+                                              for i, v in enumerate(r)))
+    with pytest.raises(ValueError, match=r"holds text .*--drop 'Timestamp'"):
+        read_measurement(path, fs_hz=1000.0)
+    m = read_measurement(path, drop=["Timestamp"], fs_hz=1000.0)
+    assert m.names == ["r"] and m.fs_hz == 1000.0 and m.time_column is None
+    with pytest.raises(ValueError, match="the time column 'Timestamp' is also dropped"):
+        read_measurement(path, time="Timestamp", drop=["Timestamp"], fs_hz=1000.0)
+
+
+def test_time_none_reads_every_column_as_a_signal(tmp_path):
+    r = np.sin(2 * np.pi * np.arange(100) / 50.0)
+    path = _write_rows(tmp_path / "n.csv", "t,r", [f"{i * 0.3:.1f}" for i in range(100)], r)
+    m = read_measurement(path, time="none", fs_hz=50.0)
+    assert m.names == ["t", "r"] and m.time_column is None and m.fs_hz == 50.0
+    with pytest.raises(ValueError, match=r"no time column .* give the sample rate \(--fs HZ\)"):
+        read_measurement(path, time="none")

@@ -138,11 +138,13 @@ def _add_measurement_options(p):
     _add_cost_option(p)
     g = p.add_argument_group("reading a real export")
     g.add_argument("--time", default=None, metavar="COL",
-                   help="time column (default: t, time, Time (s), time_s, … in any case)")
+                   help="time column (default: t, time, Time (s), time_s, … in any case); "
+                        "'none': no column is the time, the grid comes from --fs")
     g.add_argument("--time-unit", choices=("s", "ms", "us"), default=None,
                    help="unit of the time column (default: from its name or units row, else s)")
     g.add_argument("--fs", type=float, default=None, metavar="HZ",
-                   help="sample rate, Hz, for a file without a time column")
+                   help="sample rate, Hz: for a file without a time column; beside stamps "
+                        "that count samples or lie one per grid point it sets the grid")
     g.add_argument("--fill-gaps", choices=("interpolate",), default=None,
                    help="fill missing samples by linear interpolation (default: refuse gaps)")
     g.add_argument("--max-gap", type=float, default=0.01, metavar="PERIODS",

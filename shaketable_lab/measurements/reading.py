@@ -21,7 +21,10 @@ from shaketable_lab import _validate
 from shaketable_lab.measurements.record import Measurement, _invisible
 from shaketable_lab.measurements.timing import regularize
 
-__all__ = ["TIME_UNITS", "MAX_COLUMNS", "read_measurement"]
+__all__ = ["TIME_UNITS", "MAX_COLUMNS", "NO_TIME", "read_measurement"]
+
+NO_TIME = "none"
+"""``time=NO_TIME`` (``--time none``): no column is the time; the grid comes from ``fs_hz``."""
 
 TIME_UNITS = {"s": 1.0, "sec": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6, "μs": 1e-6}
 """Time units accepted in a header or by ``time_unit``, with their factor to seconds."""
@@ -41,11 +44,15 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
         A text export (any extension) or a ``.mat`` file.
     time : str or None
         The time column by name (default: the first of ``t``, ``time``,
-        ``Time (s)``, ``time_s``, … in any case).
+        ``Time (s)``, ``time_s``, … in any case that is not dropped); ``"none"``: no column is
+        the time, the grid comes from ``fs_hz``.
     time_unit : str or None
         ``s``, ``ms`` or ``us``; overrides a unit in the header.
     fs_hz : float or None
-        Sample rate, Hz, for a file without a time column.
+        Sample rate, Hz: needed for a file without a time column. Beside a time column found
+        by its name it sets the grid when the column counts samples or holds one stamp per
+        grid point (stamps rounded coarser than the period), with a note; otherwise the stamps
+        are used and must agree with it. Beside a column named by ``time`` the stamps are used.
     fill_gaps : str or None
         ``"interpolate"`` fills missing samples linearly; default: refuse gaps.
     dedupe : bool
@@ -120,16 +127,45 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
     t_col, t_raw = t_raw
     t = t_raw if TIME_UNITS[t_unit] == 1.0 else t_raw * TIME_UNITS[t_unit]
     del t_raw
+    if fs_hz is not None and time is None:
+        # a rate given beside a column found by its name: the rate sets the grid when the
+        # column counts samples or holds one stamp per grid point (stamps rounded coarser than
+        # the period, 1024 Hz written with %.4f); otherwise the stamps are read as stamps
+        on_grid = _stamps_on_rate(t, t_col, fs_hz)
+        if on_grid is not None:
+            t = np.arange(n_rows) / fs_hz
+            return Measurement(t, {n: data[:, j] for j, n in enumerate(names)}, fs_hz, path, fmt,
+                               None, "s", 0.0, 0, 0, units, tuple(notes + [on_grid]))
     t, data, jitter, filled, removed, more, longest = regularize(
         t, data, path=path, line_of=line_of, fill_gaps=fill_gaps, dedupe=dedupe,
         jitter_limit=jitter_limit)
     fs = 1.0 / (t[1] - t[0]) if t.size > 1 else float("nan")
     if fs_hz is not None and abs(fs - fs_hz) > 1e-3 * fs_hz:
-        raise ValueError(f"{path}: the time column gives fs = {fs:.6g} Hz, not the --fs {fs_hz:g} Hz "
-                         "given; drop --fs or check the time unit (--time-unit)")
+        raise ValueError(f"{path}: the time column {t_col!r} gives fs = {fs:.6g} Hz, not the "
+                         f"--fs {fs_hz:g} Hz given; leave out --fs to use the stamps, check their "
+                         "unit (--time-unit), or ignore them (--time none)")
     return Measurement(t, {n: data[:, j] for j, n in enumerate(names)}, float(fs), path, fmt,
                        t_col, t_unit, jitter, filled, removed, units, tuple(notes + more),
                        longest)
+
+
+def _stamps_on_rate(t, t_col, fs_hz):
+    """The note for a time column that agrees with a given rate sample for sample, else None.
+
+    It agrees when it counts samples (0, 1, 2, …, any start) or when every stamp lies nearer
+    its own point of the grid ``t[0] + n / fs_hz`` than any other (a gap, a repeated stamp or
+    another rate moves some stamp half a period or more).
+    """
+    rel = t - t[0]
+    n = np.arange(t.size)
+    if np.array_equal(rel, n):
+        return f"time column {t_col!r} counts samples: the grid comes from --fs {fs_hz:g} Hz"
+    off = np.abs(rel * fs_hz - n)
+    worst = float(off.max())
+    if worst < 0.5:
+        return (f"time column {t_col!r} not used for the grid, which comes from --fs {fs_hz:g} Hz: "
+                f"its stamps agree to within {100 * worst:.3g} % of a sample period")
+    return None
 
 
 def _time_unit_of(name: str):
@@ -143,7 +179,14 @@ def _time_unit_of(name: str):
     return unit
 
 
-def _pick_time(names, time, path, line):
+def _pick_time(names, time, path, line, drop=()):
+    """The time column's index (None: no time column): ``time`` by name, ``"none"`` for none,
+    or the first column named like a time that is not dropped."""
+    if time == NO_TIME:
+        return None
+    if time is not None and time in drop:
+        raise ValueError(f"{path}: the time column {time!r} is also dropped: drop it and give "
+                         "the sample rate (--fs HZ), or keep it as the time")
     if time is not None:
         matches = [j for j, n in enumerate(names) if n == time] or \
                   [j for j, n in enumerate(names) if n.casefold() == time.casefold()]
@@ -152,7 +195,7 @@ def _pick_time(names, time, path, line):
                              f"{', '.join(names)}")
         return matches[0]
     for j, n in enumerate(names):
-        if _time_unit_of(n) is not None:
+        if n not in drop and _time_unit_of(n) is not None:
             return j
     return None
 
@@ -313,7 +356,7 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
     if len(lines) == 1 or (units and len(lines) == 2):
         raise ValueError(f"{path}: no rows of samples after the header")
     line_of = _LineNumbers(path, body_start, data_first_no)
-    j_time = _pick_time(names, time, path, header_no)
+    j_time = _pick_time(names, time, path, header_no, drop)
     others = [j for j in range(len(names)) if j != j_time]
     nf = number_format(sample_body(path, body_start, encoding), sep, path=path,
                        first_line=data_first_no, decimal=decimal_given,

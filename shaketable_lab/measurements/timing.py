@@ -81,6 +81,18 @@ def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
         orig_index = None
     del dt, dup
     offset = 0.0
+    # The median step is biased where stamps are rounded coarser than the period (1024 Hz
+    # written with %.4f: most steps read 0.0010 s, the period is 0.0009766 s), and off by
+    # about 1.25 sigma / sqrt(N) of jittered steps' scatter, which over N samples is whole
+    # periods (0.5 % jitter, N = 20,000). The span over the number of steps it holds is
+    # neither: the rows, plus the samples the long steps (gaps) leave out, judged with the
+    # median step.
+    d = np.diff(rel)
+    long_steps = d[d > 1.5 * step]
+    intervals = rel.size - 1 + int(np.sum(np.rint(long_steps / step) - 1.0))
+    del d, long_steps
+    if intervals > 0 and float(rel[-1]) > 0:
+        step = float(rel[-1]) / intervals
     # The median step is a difference of two parsed stamps, so it is off by up to one float
     # spacing at |t| (2.4e-7 s at epoch times near 1.7e9 s): over many samples the grid it
     # gives drifts by whole periods.  Fit it first on prefixes short enough for that error to
@@ -112,7 +124,9 @@ def regularize(t, data, *, path, line_of, fill_gaps, dedupe, jitter_limit):
         i = int(np.argmax(dev)) if jitter > jitter_limit else int(np.argmax(steps == 0)) + 1
         raise ValueError(f"{path}: time stamps must be uniform: line {orig(i)} (t = "
                          f"{t0 + rel[i]:.9g} s) is {100 * (jitter if jitter > jitter_limit else 0.5):.3g} % of the sample "
-                         f"period {step:.6g} s off the grid (accepted: {100 * jitter_limit:g} %)")
+                         f"period {step:.6g} s off the grid (accepted: {100 * jitter_limit:g} %); "
+                         "if the stamps are rounded coarser than that, give the sample rate "
+                         "(--fs HZ): the grid then comes from it")
     gaps = np.nonzero(steps > 1)[0]
     filled = longest = 0
     if gaps.size:
