@@ -53,15 +53,17 @@ def test_defaults_in_the_help_are_argparse_s_own():
     from shaketable_lab.cli import parser
 
     tree = ast.parse(Path(parser.__file__).read_text(encoding="utf-8"))
-    calls = [node for node in ast.walk(tree)
+    # (under mutation testing the file also holds mutated copies of each function: not read)
+    functions = [f for f in ast.walk(tree)
+                 if isinstance(f, ast.FunctionDef) and "__mutmut_" not in f.name]
+    calls = [node for f in functions for node in ast.walk(f)
              if isinstance(node, ast.Call) and getattr(node.func, "attr", "") == "add_argument"]
     assert len(calls) > 50  # every option is declared there
     for node in calls:
-        if True:
-            kw = {k.arg: k.value for k in node.keywords}
-            if "help" in kw and isinstance(kw.get("default"), ast.Constant) and kw["default"].value is not None:
-                text = ast.unparse(kw["help"])
-                assert "default %(default)s" in text or "default" not in text, text
+        kw = {k.arg: k.value for k in node.keywords}
+        if "help" in kw and isinstance(kw.get("default"), ast.Constant) and kw["default"].value is not None:
+            text = ast.unparse(kw["help"])
+            assert "default %(default)s" in text or "default" not in text, text
 
 
 def test_every_command_has_a_recorded_help():

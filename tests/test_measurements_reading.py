@@ -466,3 +466,54 @@ def test_time_none_reads_every_column_as_a_signal(tmp_path):
     assert m.names == ["t", "r"] and m.time_column is None and m.fs_hz == 50.0
     with pytest.raises(ValueError, match=r"no time column .* give the sample rate \(--fs HZ\)"):
         read_measurement(path, time="none")
+
+
+# --- formats labs write ------------------------------------------------------------------------
+
+def test_simulink_tout_beside_yout_is_time_and_samples(tmp_path):
+    """Simulink's Array format saves ``tout`` (N x 1) beside ``yout`` (N x k): the rows of yout
+    are samples even when its first row happens to increase (it was read as a To File matrix of
+    3 samples, and the messages ran from --dedupe to --fill-gaps to Nyquist)."""
+    from scipy import io as sio
+
+    t = np.arange(5000) / 1000.0
+    y = np.column_stack([np.sin(2 * np.pi * t), 0.9 * np.sin(2 * np.pi * t), np.cos(t)])
+    y[0] = [0.0, 1.0, 2.0]  # an increasing first row
+    sio.savemat(tmp_path / "s.mat", {"tout": t[:, None], "yout": y})
+    m = read_measurement(tmp_path / "s.mat")
+    assert m.format == "MATLAB tout + yout (Simulink array format)" and m.time_column == "tout"
+    assert m.fs_hz == pytest.approx(1000.0, rel=1e-12) and m.names == ["1", "2", "3"]
+    np.testing.assert_array_equal(_columns(m, ["1", "2", "3"]), y)
+
+
+def test_a_last_line_cut_off_mid_write_is_left_out_with_a_note(tmp_path):
+    t = np.arange(3000) / 1000.0
+    r = np.sin(2 * np.pi * t).tolist()
+    body = "t,r,y\n" + "".join(f"{a:.3f},{b!r},{b!r}\n" for a, b in zip(t, r))
+    (tmp_path / "cut.csv").write_text(body + "3.000,0.12")  # no line end, a value missing
+    m = read_measurement(tmp_path / "cut.csv")
+    assert m.t_s.size == 3000 and m.notes == (
+        "the last line (3002) has no line end and misses values (a logger stopped mid-write?): "
+        "it was left out",)
+    # (read by pandas' C engine, whose decimal conversion keeps about 15 significant digits of the 17 written)
+    np.testing.assert_allclose(m.column("y"), r, rtol=1e-13, atol=1e-17)
+    # with its line end the short line is a defect of the file, named
+    (tmp_path / "short.csv").write_text(body + "3.000,0.12\n")
+    with pytest.raises(ValueError, match="line 3002, column 'y': an empty or missing value"):
+        read_measurement(tmp_path / "short.csv")
+    # a whole last line without its end is a sample like the others
+    (tmp_path / "whole.csv").write_text(body.rstrip("\n"))
+    assert read_measurement(tmp_path / "whole.csv").t_s.size == 3000
+
+
+@pytest.mark.parametrize("sep, decimal", [(";", ","), (",", "."), ("\t", ",")])
+def test_an_excel_separator_line_is_obeyed(tmp_path, sep, decimal):
+    t = np.arange(3000) / 1000.0
+    r = np.sin(2 * np.pi * t)
+    rows = "".join(sep.join(f"{v:.6f}".replace(".", decimal) for v in (a, b, -b)) + "\n"
+                   for a, b in zip(t, r))
+    (tmp_path / "x.csv").write_text(f"sep={sep}\n" + sep.join("try") + "\n" + rows)
+    m = read_measurement(tmp_path / "x.csv")
+    shown = "tab" if sep == "\t" else sep
+    assert m.names == ["r", "y"] and m.notes == (f"line 1: the separator is declared (sep={shown})",)
+    np.testing.assert_allclose(m.column("y"), -np.round(r, 6), atol=0)

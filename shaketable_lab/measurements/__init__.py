@@ -39,16 +39,20 @@ of experiments) and returns FF*, the zero-cost band and the gains to try
 next.
 
 The package holds one submodule per step: ``record`` (:class:`Measurement`), ``reading``
-(text and MATLAB formats, the time column and its unit, :data:`TIME_UNITS`), ``timing``
-(jitter, gaps, duplicates, epoch stamps, the nominal grid), ``harmonics`` (the least-squares
-harmonic fit, the f0 estimate), ``analysis`` (:func:`analyze_measurement` and its warnings:
-drift, f0 mismatch, input not a sinusoid, saturation) and ``sweep`` (:func:`tune_from_records`,
-:func:`ff_from_name`, :func:`read_manifest`); every public name is re-exported here.
+(text formats; MATLAB files and the fast CSV path in two private modules beside it),
+``time_columns`` (the time column by name and unit, :data:`TIME_UNITS`, ``--time none``, a
+given rate beside stamps), ``numbers`` (decimal and grouping marks), ``timing`` (jitter, gaps,
+duplicates, epoch stamps, the nominal grid), ``analysis`` (:func:`analyze_measurement` and its
+warnings: drift, not steady, f0 mismatch, input not a sinusoid, saturation, units) and
+``sweep`` (:func:`tune_from_records`, :func:`ff_from_name`, :func:`read_manifest`); the
+least-squares harmonic fit and the f0 estimate come from :mod:`shaketable_lab.hosidf` and are
+re-exported here with every public name of the submodules.
 """
 
 from shaketable_lab.hosidf.least_squares import estimate_frequency, harmonic_least_squares
 from shaketable_lab.measurements.analysis import MeasuredAnalysis, analyze_measurement
-from shaketable_lab.measurements.reading import TIME_UNITS, read_measurement
+from shaketable_lab.measurements.reading import read_measurement
+from shaketable_lab.measurements.time_columns import TIME_UNITS
 from shaketable_lab.measurements.record import Measurement
 from shaketable_lab.measurements.sweep import (SweepResult, SweepRun, ff_from_name, read_manifest,
                                                tune_from_records)

@@ -1,36 +1,30 @@
-"""Reading real exports: text and MATLAB formats, the time column and its unit.
+"""Reading real exports: text files here, MATLAB files in :mod:`._matlab`, then the time grid.
 
-:func:`read_measurement` reads text files (any separator, decimal commas, a byte-order mark,
-quoted headers, ``#`` comments, a units row) and MATLAB files (Simulink *To File*, *Array*,
-*Structure with time*, QUARC-style structs, one vector per variable); it finds the time column
-by name (:data:`TIME_UNITS` lists the units a name or a units row may give) and hands the stamps
-to :mod:`~shaketable_lab.measurements.timing` for the nominal grid.  pandas and scipy.io are
-imported only when a text or a MATLAB file is read.
+:func:`read_measurement` reads text files (any separator or an Excel ``sep=`` line, decimal
+commas, a byte-order mark, quoted headers, ``#`` comments, a units row, a last line cut off
+mid-write) and MATLAB files (:mod:`~shaketable_lab.measurements._matlab`); it finds the time
+column (:mod:`~shaketable_lab.measurements.time_columns`) and hands the stamps to
+:mod:`~shaketable_lab.measurements.timing` for the nominal grid. Plain CSV bodies go through
+pyarrow's streaming reader (:mod:`~shaketable_lab.measurements._fast_csv`), the rest through
+pandas' C engine, whose messages name the line. pandas and scipy.io are imported on use.
 """
 
 from __future__ import annotations
 
-import ctypes
-import math
 import os
 import re
 
 import numpy as np
 
 from shaketable_lab import _validate
+from shaketable_lab.measurements._fast_csv import _read_pyarrow
+from shaketable_lab.measurements._matlab import _read_mat
 from shaketable_lab.measurements.record import Measurement, _invisible
+from shaketable_lab.measurements.time_columns import (NO_TIME, TIME_UNITS, _pick_time,
+                                                      _stamps_on_rate, _time_unit_of)
 from shaketable_lab.measurements.timing import regularize
 
 __all__ = ["TIME_UNITS", "MAX_COLUMNS", "NO_TIME", "read_measurement"]
-
-NO_TIME = "none"
-"""``time=NO_TIME`` (``--time none``): no column is the time; the grid comes from ``fs_hz``."""
-
-TIME_UNITS = {"s": 1.0, "sec": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6, "μs": 1e-6}
-"""Time units accepted in a header or by ``time_unit``, with their factor to seconds."""
-
-_TIME_NAME = re.compile(r"(t|time|timestamp)\s*(?:[\(\[]\s*([a-zµμ]+)\s*[\)\]]|[_ ]([a-zµμ]+))?")
-
 
 def read_measurement(path, *, time: str | None = None, time_unit: str | None = None,
                      fs_hz: float | None = None, fill_gaps: str | None = None,
@@ -149,57 +143,6 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
                        longest)
 
 
-def _stamps_on_rate(t, t_col, fs_hz):
-    """The note for a time column that agrees with a given rate sample for sample, else None.
-
-    It agrees when it counts samples (0, 1, 2, …, any start) or when every stamp lies nearer
-    its own point of the grid ``t[0] + n / fs_hz`` than any other (a gap, a repeated stamp or
-    another rate moves some stamp half a period or more).
-    """
-    rel = t - t[0]
-    n = np.arange(t.size)
-    if np.array_equal(rel, n):
-        return f"time column {t_col!r} counts samples: the grid comes from --fs {fs_hz:g} Hz"
-    off = np.abs(rel * fs_hz - n)
-    worst = float(off.max())
-    if worst < 0.5:
-        return (f"time column {t_col!r} not used for the grid, which comes from --fs {fs_hz:g} Hz: "
-                f"its stamps agree to within {100 * worst:.3g} % of a sample period")
-    return None
-
-
-def _time_unit_of(name: str):
-    """The unit a time column's name gives ('' when none), or None if the name is not a time's."""
-    m = _TIME_NAME.fullmatch(name.strip().lower())
-    if not m:
-        return None
-    unit = m.group(2) or m.group(3) or ""
-    if unit and unit not in TIME_UNITS:
-        return None
-    return unit
-
-
-def _pick_time(names, time, path, line, drop=()):
-    """The time column's index (None: no time column): ``time`` by name, ``"none"`` for none,
-    or the first column named like a time that is not dropped."""
-    if time == NO_TIME:
-        return None
-    if time is not None and time in drop:
-        raise ValueError(f"{path}: the time column {time!r} is also dropped: drop it and give "
-                         "the sample rate (--fs HZ), or keep it as the time")
-    if time is not None:
-        matches = [j for j, n in enumerate(names) if n == time] or \
-                  [j for j, n in enumerate(names) if n.casefold() == time.casefold()]
-        if not matches:
-            raise ValueError(f"{path}: line {line}: no time column {time!r}; the columns are "
-                             f"{', '.join(names)}")
-        return matches[0]
-    for j, n in enumerate(names):
-        if n not in drop and _time_unit_of(n) is not None:
-            return j
-    return None
-
-
 def _split_header(line: str, sep: str) -> list:
     import csv
     import shlex
@@ -219,9 +162,11 @@ def _split_header(line: str, sep: str) -> list:
     return [f.strip().strip('"').strip("'").strip() for f in fields]
 
 
-def _sniff(header: str, first: str):
+def _sniff(header: str, first: str, declared: str | None = None):
     outside = re.sub(r'"[^"]*"', "", header)
-    if "\t" in outside:
+    if declared is not None:
+        sep = declared
+    elif "\t" in outside:
         sep = "\t"
     elif ";" in outside:
         sep = ";"
@@ -257,12 +202,14 @@ minute and 1.9 GB before this limit)."""
 
 
 def _head_lines(path):
-    """The first three lines that are not blank (nor a leading '#' comment), with offsets.
+    """The first three lines that are not blank (nor a leading '#' comment, nor Excel's
+    ``sep=;`` line), with offsets.
 
-    Returns ``(lines, encoding, notes)`` with ``lines`` a list of
-    ``(line number, text, byte offset of the next line)``.
+    Returns ``(lines, encoding, notes, sep)`` with ``lines`` a list of
+    ``(line number, text, byte offset of the next line)`` and ``sep`` the separator an Excel
+    ``sep=`` line declares (None without one).
     """
-    notes = []
+    notes, sep = [], None
     with open(path, "rb") as fh:
         head = fh.read(_HEAD_BYTES)
         start = 0
@@ -297,10 +244,15 @@ def _head_lines(path):
                 line = chunk.decode(encoding)
             line = line.rstrip("\r")
             stripped = line.strip()
-            if stripped and not (not lines and stripped.startswith("#")):
+            declared = re.fullmatch(r"sep=(.)", line.strip(" "), re.I) if not lines else None
+            if declared and declared.group(1) in ",;\t":  # Excel's separator line
+                sep = declared.group(1)
+                notes.append(f"line {line_no}: the separator is declared "
+                             f"({'sep=tab' if sep == chr(9) else stripped})")
+            elif stripped and not (not lines and stripped.startswith("#")):
                 lines.append((line_no, line, end + 1))
             pos = end + 1
-    return lines, encoding, notes
+    return lines, encoding, notes, sep
 
 
 def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="auto"):
@@ -308,12 +260,12 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
 
     from shaketable_lab.measurements.numbers import number_format, sample_body
 
-    lines, encoding, notes = _head_lines(path)
+    lines, encoding, notes, declared = _head_lines(path)
     if not lines:
         raise ValueError(f"{path}: the file is empty")
     header_no, header, body_start = lines[0]
     first = lines[1][1] if len(lines) > 1 else ""
-    sep, decimal = _sniff(header, first)
+    sep, decimal = _sniff(header, first, declared)
     if "\r" in header or "\x00" in header:
         raise ValueError(f"{path}: line {header_no}: a carriage return or NUL inside the line: old "
                          "Mac line endings (CR only) or binary data are not supported; re-save the "
@@ -347,7 +299,7 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
             raise ValueError(f"{path}: line {lines[1][0]}: {exc}") from None
         if len(fields) == len(names) and not any(_looks_numeric(f) for f in fields if f):
             units = {n: f.strip("[]()") for n, f in zip(names, fields)}
-            decimal = _sniff(header, lines[2][1] if len(lines) > 2 else "")[1]
+            decimal = _sniff(header, lines[2][1] if len(lines) > 2 else "", declared)[1]
             body_start = lines[1][2]
             data_first_no = lines[1][0] + 1
             notes.append(f"units row: {','.join(fields)}")
@@ -400,6 +352,11 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
                 raise ValueError(f"{path}: line {line_of(row)} has {fields} fields, the header "
                                  f"has {len(names)}") from None
             raise ValueError(f"{path}: cannot be read ({' '.join(str(exc).split())})") from None
+    if len(frame) > 3 and frame.iloc[-1].isna().any() and not _ends_with_newline(path):
+        # a logger stopped mid-write leaves a last line without its end, short of fields
+        notes.append(f"the last line ({line_of(len(frame) - 1)}) has no line end and misses "
+                     "values (a logger stopped mid-write?): it was left out")
+        frame = frame.iloc[:-1]
     if frame.shape[1] != len(names):
         raise ValueError(f"{path}: line {line_of(0)} has {frame.shape[1]} fields, the header has "
                          f"{len(names)}")
@@ -443,6 +400,15 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
         frame.drop(columns=n, inplace=True)  # free each column once it is copied
     del frame
     return _text_result(fmt, names, j_time, others, t_values, data, units, line_of, notes)
+
+
+def _ends_with_newline(path) -> bool:
+    with open(path, "rb") as fh:
+        fh.seek(0, os.SEEK_END)
+        if fh.tell() == 0:
+            return True
+        fh.seek(-1, os.SEEK_END)
+        return fh.read(1) in (b"\n", b"\r")
 
 
 def _refuse_nul(path, body_start: int, first_line: int, chunk: int = 1 << 23) -> None:
@@ -501,184 +467,3 @@ class _LineNumbers:
         return self._first + self._rows[i]
 
 
-_BLOCK_BYTES = 1 << 22  # pyarrow's streaming block, bytes of text
-
-
-def _return_freed_heap() -> None:
-    """Give the C heap's freed pages back to the system, where the C library can (glibc).
-
-    pyarrow's reader threads parse in heap arenas of their own, which glibc
-    keeps after the blocks are freed (about 160 MB for a 240 MB file); without
-    this the analysis that follows would add its temporaries on top.
-    """
-    try:
-        trim = ctypes.CDLL(None).malloc_trim
-    except (OSError, AttributeError):  # not glibc: nothing to do
-        return
-    trim(0)
-
-
-def _read_pyarrow(path, offset, sep, n_columns, j_time, dropped):
-    """Parse a plain separated body with pyarrow's streaming CSV reader, or None.
-
-    Reads block by block, copying each block's numbers into columns allocated once from an
-    estimate of the row count (grown if the estimate was short), so the file's text is never
-    held whole and the peak stays near the size of the numbers.  Anything it does not read
-    cleanly (ragged rows, text, empty or non-finite values) returns None: the
-    pandas C engine then reads the file, and its messages name the line and column.
-
-    Returns
-    -------
-    tuple or None
-        ``(t, data)``: the time column (or None) and the other columns, Fortran-ordered.
-    """
-    import pyarrow as pa
-    from pyarrow import csv as pacsv
-
-    names = [f"c{j}" for j in range(n_columns)]
-    keep = [j for j in range(n_columns) if j not in dropped]
-    others = [j for j in range(n_columns) if j != j_time]
-    size = os.path.getsize(path) - offset
-    with open(path, "rb") as fh:
-        fh.seek(offset)
-        sample = fh.read(1 << 16)
-    per_row = max(len(sample) / max(sample.count(b"\n"), 1), 2.0)
-    capacity = int(1.05 * size / per_row) + 1024
-    store = np.zeros((capacity, len(others)), order="F")
-    stamps = np.zeros(capacity if j_time is not None else 0)
-    where = {j: others.index(j) for j in others}
-    rows = 0
-    clean = True
-    try:
-        with open(path, "rb") as fh:
-            fh.seek(offset)
-            # the reader reads ahead on threads: close it (with) before leaving, never mid-stream
-            with pacsv.open_csv(
-                    fh, read_options=pacsv.ReadOptions(column_names=names, block_size=_BLOCK_BYTES),
-                    parse_options=pacsv.ParseOptions(delimiter=sep, quote_char='"'),
-                    convert_options=pacsv.ConvertOptions(
-                        column_types={names[j]: pa.float64() for j in keep},
-                        include_columns=[names[j] for j in keep]),
-                    memory_pool=pa.system_memory_pool()) as reader:
-                for batch in reader:  # read to the end even after a defect: no thread left behind
-                    if not clean:
-                        continue
-                    n = batch.num_rows
-                    if rows + n > capacity:  # the estimate was short: grow by half
-                        capacity = max(rows + n, capacity + capacity // 2)
-                        grown = np.zeros((capacity, len(others)), order="F")
-                        grown[:rows] = store[:rows]
-                        store = grown
-                        if j_time is not None:
-                            stamps = np.concatenate([stamps[:rows], np.zeros(capacity - rows)])
-                    for j in keep:
-                        column = batch.column(names[j])
-                        if column.null_count:
-                            clean = False
-                            break
-                        target = stamps if j == j_time else store[:, where[j]]
-                        target[rows:rows + n] = column.to_numpy(zero_copy_only=False)
-                    rows += n
-    except (pa.ArrowException, ValueError, OSError):  # the C engine explains the defect
-        return None
-    _return_freed_heap()
-    if not clean:
-        return None
-    if rows == 0:
-        return None
-    store, stamps = store[:rows], stamps[:rows]  # views: at most 5 % of spare rows are kept
-    if not (np.all(np.isfinite(store)) and np.all(np.isfinite(stamps))):
-        return None
-    return (stamps if j_time is not None else None), store
-
-
-def _read_mat(path, time, fs_hz):
-    from scipy import io as sio
-
-    try:  # sizes first: a compressed variable can inflate a thousandfold (2 MB -> 2 GB)
-        listed = sio.whosmat(path)
-    except NotImplementedError:
-        listed = []  # v7.3: refused below
-    except Exception as exc:  # scipy raises several types for a damaged file
-        raise ValueError(f"{path}: cannot be read as a MATLAB file ({exc})") from None
-    elements = sum(math.prod(shape) for _, shape, _ in listed)
-    # loadmat's arrays, then the float copies this reader makes of them: 16 bytes an element
-    _validate.check_memory(16.0 * elements, f"the MATLAB file {_validate.literal(path)} "
-                           f"({elements:.3g} numbers in {len(listed)} variables)", "path")
-    try:
-        mat = sio.loadmat(path, simplify_cells=True)
-    except NotImplementedError:
-        raise ValueError(f"{path}: MATLAB v7.3 (HDF5) files are not supported; save with "
-                         "save(..., '-v7')") from None
-    except Exception as exc:  # scipy raises several types for a damaged file
-        raise ValueError(f"{path}: cannot be read as a MATLAB file ({exc})") from None
-    variables = {k: v for k, v in mat.items() if not k.startswith("__")}
-
-    def line_of(i):  # a MATLAB file has samples, not lines
-        return int(i) + 1
-
-    structs = {k: v for k, v in variables.items() if isinstance(v, dict) and "signals" in v}
-    matrices = {k: np.asarray(v, float) for k, v in variables.items()
-                if isinstance(v, np.ndarray) and v.ndim == 2 and min(v.shape) >= 2
-                and v.dtype.kind in "fiu"}
-    vectors = {k: np.asarray(v, float).ravel() for k, v in variables.items()
-               if isinstance(v, np.ndarray) and v.dtype.kind in "fiu" and v.ndim == 1 and v.size > 2}
-    found = list(structs) + list(matrices)
-    if len(found) > 1:
-        raise ValueError(f"{path}: the file holds several records ({', '.join(found)}); keep one "
-                         "per file")
-    if structs:
-        name, s = next(iter(structs.items()))
-        sig = s["signals"]
-        sig = sig if isinstance(sig, list) else [sig]
-        names, cols = [], []
-        for j, one in enumerate(sig, start=1):
-            values = np.asarray(one["values"], float)
-            values = values.reshape(values.shape[0], -1) if values.ndim > 1 else values[:, None]
-            label = one.get("label", "") if isinstance(one.get("label", ""), str) else ""
-            for c in range(values.shape[1]):
-                names.append(label if label and values.shape[1] == 1 and label not in names
-                             else str(len(names) + 1))
-                cols.append(values[:, c])
-        data = np.column_stack(cols)
-        t = np.asarray(s.get("time", []), float).ravel()
-        fmt = f"MATLAB structure with time ({name})" if t.size else f"MATLAB structure ({name})"
-        t_pair = (f"{name}.time", t) if t.size else None
-    elif matrices:
-        name, m = next(iter(matrices.items()))
-        rows_increasing = np.all(np.diff(m[0]) > 0)
-        cols_increasing = np.all(np.diff(m[:, 0]) > 0)
-        if rows_increasing and (m.shape[0] < m.shape[1] or not cols_increasing):
-            data, fmt = m[1:].T, f"MATLAB To File ({name}: first row time)"
-            t_pair = (f"{name}(1,:)", m[0])
-        elif cols_increasing:
-            data, fmt = m[:, 1:], f"MATLAB array ({name}: first column time)"
-            t_pair = (f"{name}(:,1)", m[:, 0])
-        elif fs_hz is not None:
-            data = m.T if m.shape[0] < m.shape[1] else m
-            fmt, t_pair = f"MATLAB matrix ({name}, no time)", None
-        else:
-            raise ValueError(f"{path}: the matrix {name} has no increasing time row or column; "
-                             "give the sample rate (--fs HZ)")
-        names = [str(j) for j in range(1, data.shape[1] + 1)]
-    elif vectors:
-        lengths = {v.size for v in vectors.values()}
-        if len(lengths) != 1:
-            raise ValueError(f"{path}: the vectors {', '.join(vectors)} differ in length")
-        names = list(vectors)
-        j_time = _pick_time(names, time, path, 1)
-        t_pair = (names[j_time], vectors[names[j_time]]) if j_time is not None else None
-        names = [n for j, n in enumerate(names) if j != j_time]
-        data = np.column_stack([vectors[n] for n in names])
-        fmt = "MATLAB vectors"
-    else:
-        raise ValueError(f"{path}: no numeric record found (a To File matrix, a structure with "
-                         "time, or vectors); Simulink timeseries objects need Save format Array")
-    if not np.all(np.isfinite(data)):
-        i, j = np.argwhere(~np.isfinite(data))[0]
-        raise ValueError(f"{path}: sample {i + 1}, signal {names[j]!r}: NaN or infinite values "
-                         "are not allowed")
-    unit = ""
-    if t_pair is not None:
-        unit = _time_unit_of(t_pair[0].rsplit(".", 1)[-1]) or ""
-    return fmt, names, t_pair, data, {}, line_of, unit or "s", []
