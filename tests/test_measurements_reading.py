@@ -10,6 +10,8 @@ a file is named for what it is.
 from __future__ import annotations
 
 import os
+import tempfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -517,3 +519,74 @@ def test_an_excel_separator_line_is_obeyed(tmp_path, sep, decimal):
     shown = "tab" if sep == "\t" else sep
     assert m.names == ["r", "y"] and m.notes == (f"line 1: the separator is declared (sep={shown})",)
     np.testing.assert_allclose(m.column("y"), -np.round(r, 6), atol=0)
+
+
+def _plain_record(tmp_path):
+    t = np.arange(3000) / 1000.0
+    r = np.sin(2 * np.pi * t).tolist()
+    body = "t,r,y\n" + "".join(f"{a:.3f},{b!r},{-b!r}\n" for a, b in zip(t, r))
+    (tmp_path / "p.csv").write_text(body)
+    return body, r
+
+
+def test_a_gzip_or_a_zip_of_one_record_reads_as_the_record(tmp_path):
+    import gzip
+    import zipfile
+
+    body, r = _plain_record(tmp_path)
+    with gzip.open(tmp_path / "p.csv.gz", "wt") as f:
+        f.write(body)
+    with zipfile.ZipFile(tmp_path / "p.zip", "w", zipfile.ZIP_DEFLATED) as z:
+        z.write(tmp_path / "p.csv", "run/p.csv")
+    (tmp_path / "renamed.dat").write_bytes((tmp_path / "p.csv.gz").read_bytes())  # by content
+    plain = read_measurement(tmp_path / "p.csv")
+    for name, fmt in (("p.csv.gz", "text (','), gzip of p.csv"), ("p.zip", "text (','), zip of p.csv"),
+                      ("renamed.dat", "text (','), gzip of renamed.dat.unpacked")):
+        m = read_measurement(tmp_path / name)
+        assert m.format == fmt and m.path == str(tmp_path / name)
+        np.testing.assert_array_equal(m.column("y"), plain.column("y"))
+        np.testing.assert_array_equal(m.t_s, plain.t_s)
+
+
+def test_an_archive_s_defects_name_the_archive(tmp_path):
+    import gzip
+    import zipfile
+
+    body, _ = _plain_record(tmp_path)
+    with gzip.open(tmp_path / "bad.csv.gz", "wt") as f:
+        f.write(body.replace("0.500,", "0.500,x", 1))
+    with pytest.raises(ValueError) as info:
+        read_measurement(tmp_path / "bad.csv.gz")
+    assert str(info.value).startswith(f"{tmp_path / 'bad.csv.gz'} (bad.csv): line 502, column 'r'")
+    (tmp_path / "cut.gz").write_bytes((tmp_path / "bad.csv.gz").read_bytes()[:300])
+    with pytest.raises(ValueError, match="the gzip file is damaged or cut short"):
+        read_measurement(tmp_path / "cut.gz")
+    with zipfile.ZipFile(tmp_path / "two.zip", "w") as z:
+        z.writestr("a.csv", body)
+        z.writestr("b.csv", body)
+    with pytest.raises(ValueError, match=r"holds one file; this one holds 2 \(a.csv, b.csv\)"):
+        read_measurement(tmp_path / "two.zip")
+    assert not list(Path(tempfile.gettempdir()).glob("shaketable-unpacked-*"))  # nothing left
+
+
+def test_a_record_bigger_than_the_disk_can_take_is_refused_before_it_is_written(tmp_path, monkeypatch):
+    import gzip
+
+    from shaketable_lab.measurements import _archives
+
+    body, _ = _plain_record(tmp_path)
+    with gzip.open(tmp_path / "p.csv.gz", "wt") as f:
+        f.write(body)
+    monkeypatch.setattr(_archives, "_room", lambda folder: 10_000)  # a nearly full disk
+    with pytest.raises(ValueError, match="unpacks to more than the temporary folder's disk can take"):
+        read_measurement(tmp_path / "p.csv.gz")
+
+
+def test_a_matlab_file_is_known_by_its_header_whatever_its_name(tmp_path):
+    from scipy import io as sio
+
+    t = np.arange(1000) / 1000.0
+    sio.savemat(tmp_path / "m.mat", {"t": t, "r": np.sin(2 * np.pi * t)})
+    (tmp_path / "log.dat").write_bytes((tmp_path / "m.mat").read_bytes())
+    m = read_measurement(tmp_path / "log.dat")
+    assert m.format == "MATLAB vectors" and m.names == ["r"] and m.fs_hz == pytest.approx(1000.0)

@@ -11,12 +11,14 @@ pandas' C engine, whose messages name the line. pandas and scipy.io are imported
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import re
 
 import numpy as np
 
 from shaketable_lab import _validate
+from shaketable_lab.measurements._archives import archive_kind, unpacked
 from shaketable_lab.measurements._fast_csv import _read_pyarrow
 from shaketable_lab.measurements._matlab import _read_mat
 from shaketable_lab.measurements.record import Measurement, _invisible
@@ -76,7 +78,8 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
     if not isinstance(path, (str, os.PathLike)):
         raise _validate.ParameterTypeError(
             f"{{0}} must be a file name (str or path), got {type(path).__name__}", "path")
-    path = check_input_file(os.fspath(path), "a file (a measured record: a text or .mat file)")
+    path = check_input_file(os.fspath(path), "a file (a measured record: a text, MATLAB, .gz or "
+                                             ".zip file)")
     jitter_limit = _validate.at_most("jitter_limit", _validate.nonnegative("jitter_limit", jitter_limit),
                                     0.5, why="half a sample period")
     if time_unit is not None and time_unit not in TIME_UNITS:
@@ -95,7 +98,19 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
             f"{_validate.show(drop)} (a single name: drop=[{_validate.literal(repr(drop))}])",
             "drop")
     drop = set(drop)
-    if path.lower().endswith(".mat"):
+    kind = archive_kind(path)
+    if kind is not None:
+        options = dict(time=time, time_unit=time_unit, fs_hz=fs_hz, fill_gaps=fill_gaps,
+                       dedupe=dedupe, drop=drop, jitter_limit=jitter_limit, decimal=decimal,
+                       thousands=thousands)
+        with unpacked(path, kind) as (inner, member):
+            shown = f"{path} ({member})"
+            try:
+                m = read_measurement(inner, **options)
+            except ValueError as exc:  # name the archive, not the temporary copy
+                raise ValueError(str(exc).replace(inner, shown)) from None
+        return dataclasses.replace(m, path=path, format=f"{m.format}, {kind} of {member}")
+    if path.lower().endswith(".mat") or _is_matlab(path):
         fmt, names, t_raw, data, units, line_of, t_unit, notes = _read_mat(path, time, fs_hz)
     else:
         fmt, names, t_raw, data, units, line_of, t_unit, notes = _read_text(path, time, fs_hz, drop,
@@ -141,6 +156,12 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
     return Measurement(t, {n: data[:, j] for j, n in enumerate(names)}, float(fs), path, fmt,
                        t_col, t_unit, jitter, filled, removed, units, tuple(notes + more),
                        longest)
+
+
+def _is_matlab(path) -> bool:
+    """A MATLAB file whatever its name: its text header starts with ``MATLAB``."""
+    with open(path, "rb") as fh:
+        return fh.read(6) == b"MATLAB"
 
 
 def _split_header(line: str, sep: str) -> list:
