@@ -590,3 +590,24 @@ def test_a_matlab_file_is_known_by_its_header_whatever_its_name(tmp_path):
     (tmp_path / "log.dat").write_bytes((tmp_path / "m.mat").read_bytes())
     m = read_measurement(tmp_path / "log.dat")
     assert m.format == "MATLAB vectors" and m.names == ["r"] and m.fs_hz == pytest.approx(1000.0)
+
+
+def test_a_file_without_a_header_takes_its_names_from_columns(tmp_path):
+    t = np.arange(3000) / 1000.0
+    r = np.sin(2 * np.pi * t)
+    path = tmp_path / "h.csv"
+    path.write_text("".join(f"{a:.3f},{float(b)!r},{-float(b)!r}\n" for a, b in zip(t, r)))
+    with pytest.raises(ValueError, match=r"got numbers; for a file without a header, name them "
+                                         r"\(--columns t,r,y,i\)"):
+        read_measurement(path)
+    m = read_measurement(path, columns=["t", "r", "y"])
+    assert m.names == ["r", "y"] and m.notes == ("no header: the columns are named t,r,y",)
+    np.testing.assert_array_equal(m.column("y"), -r)  # the first row is a sample too
+    assert m.fs_hz == pytest.approx(1000.0, rel=1e-12)
+    with pytest.raises(ValueError, match=r"line 1 has 3 fields; --columns names 2 \(t,r\)"):
+        read_measurement(path, columns=["t", "r"])
+    (tmp_path / "named.csv").write_text("t,r,y\n" + path.read_text())
+    with pytest.raises(ValueError, match=r"line 1 is a header \(t\|r\|y\)"):
+        read_measurement(tmp_path / "named.csv", columns=["a", "b", "c"])
+    with pytest.raises(TypeError, match="columns"):
+        read_measurement(path, columns="t,r,y")

@@ -101,7 +101,7 @@ def _read_measured(a, path):
     thousands = "auto" if a.thousands is None else (None if a.thousands == "none" else a.thousands)
     return read_measurement(path, time=a.time, time_unit=a.time_unit, fs_hz=a.fs,
                             fill_gaps=a.fill_gaps, dedupe=a.dedupe, drop=a.drop,
-                            decimal=a.decimal, thousands=thousands)
+                            decimal=a.decimal, thousands=thousands, columns=a.columns)
 
 
 def _analysis_options(a) -> dict:

@@ -48,6 +48,14 @@ class _Parser(argparse.ArgumentParser):
             (_STDOUT[0] or file or sys.stdout).write(message)
 
 
+def _names(text: str) -> list:
+    """``--columns t,r,y,i``: the names, each once."""
+    names = [n.strip() for n in text.split(",")]
+    if "" in names or len(set(names)) != len(names):
+        raise argparse.ArgumentTypeError(f"give each column a name once, comma-separated, got {text!r}")
+    return names
+
+
 def _add_model_options(p, *, with_ff: bool, periodic: bool = True):
     from shaketable_lab.model.tables import TABLES
 
@@ -152,6 +160,9 @@ def _add_measurement_options(p):
                         "%(default)s: a longer straight line replaces the harmonics)")
     g.add_argument("--dedupe", action="store_true",
                    help="remove rows that repeat a time stamp (default: refuse them)")
+    g.add_argument("--columns", default=None, metavar="NAMES", type=_names,
+                   help="names for the columns of a text file without a header row, "
+                        "comma-separated (t,r,y,i)")
     g.add_argument("--drop", action="append", default=[], metavar="COL",
                    help="ignore a column (a text status column, say); may be repeated")
     g.add_argument("--decimal", choices=(".", ","), default=None,

@@ -31,7 +31,8 @@ __all__ = ["TIME_UNITS", "MAX_COLUMNS", "NO_TIME", "read_measurement"]
 def read_measurement(path, *, time: str | None = None, time_unit: str | None = None,
                      fs_hz: float | None = None, fill_gaps: str | None = None,
                      dedupe: bool = False, drop=(), jitter_limit: float = 0.01,
-                     decimal: str | None = None, thousands="auto") -> Measurement:
+                     decimal: str | None = None, thousands="auto",
+                     columns=None) -> Measurement:
     """Read a measured record (text or MATLAB) and place it on its nominal time grid.
 
     Parameters
@@ -63,6 +64,10 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
     thousands : str or None
         The digit-grouping mark, ``"."``, ``","`` or None (none); default ``"auto"``: decided
         with the decimal mark. A file where both readings stay possible is refused.
+
+    columns : sequence of str or None
+        Names for the columns of a text file without a header row (its first row is then
+        data), for example ``["t", "r", "y", "i"]``; refused for a file that has a header.
 
     Returns
     -------
@@ -98,11 +103,18 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
             f"{_validate.show(drop)} (a single name: drop=[{_validate.literal(repr(drop))}])",
             "drop")
     drop = set(drop)
+    if columns is not None:
+        if isinstance(columns, (str, bytes)) or not all(isinstance(c, str) for c in columns):
+            raise _validate.ParameterTypeError(
+                f"{{0}} must be a list of column names, got {_validate.show(columns)}", "columns")
+        columns = [c.strip() for c in columns]
+        if len(set(columns)) != len(columns) or "" in columns:
+            raise ValueError(f"columns must name every column once, got {','.join(columns)}")
     kind = archive_kind(path)
     if kind is not None:
         options = dict(time=time, time_unit=time_unit, fs_hz=fs_hz, fill_gaps=fill_gaps,
                        dedupe=dedupe, drop=drop, jitter_limit=jitter_limit, decimal=decimal,
-                       thousands=thousands)
+                       thousands=thousands, columns=columns)
         with unpacked(path, kind) as (inner, member):
             shown = f"{path} ({member})"
             try:
@@ -111,10 +123,13 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
                 raise ValueError(str(exc).replace(inner, shown)) from None
         return dataclasses.replace(m, path=path, format=f"{m.format}, {kind} of {member}")
     if path.lower().endswith(".mat") or _is_matlab(path):
+        if columns is not None:
+            raise ValueError(f"{path}: a MATLAB file names its own signals; columns= (--columns) "
+                             "is for a text file without a header")
         fmt, names, t_raw, data, units, line_of, t_unit, notes = _read_mat(path, time, fs_hz)
     else:
-        fmt, names, t_raw, data, units, line_of, t_unit, notes = _read_text(path, time, fs_hz, drop,
-                                                                            decimal, thousands)
+        fmt, names, t_raw, data, units, line_of, t_unit, notes = _read_text(
+            path, time, fs_hz, drop, decimal, thousands, columns)
     keep = [j for j, n in enumerate(names) if n not in drop]
     if len(keep) < len(names):
         names, data = [names[j] for j in keep], np.asfortranarray(data[:, keep])
@@ -227,7 +242,7 @@ def _head_lines(path):
     ``sep=;`` line), with offsets.
 
     Returns ``(lines, encoding, notes, sep)`` with ``lines`` a list of
-    ``(line number, text, byte offset of the next line)`` and ``sep`` the separator an Excel
+    ``(line number, text, byte offset of the next line, byte offset of the line)`` and ``sep`` the separator an Excel
     ``sep=`` line declares (None without one).
     """
     notes, sep = [], None
@@ -271,12 +286,12 @@ def _head_lines(path):
                 notes.append(f"line {line_no}: the separator is declared "
                              f"({'sep=tab' if sep == chr(9) else stripped})")
             elif stripped and not (not lines and stripped.startswith("#")):
-                lines.append((line_no, line, end + 1))
+                lines.append((line_no, line, end + 1, pos))
             pos = end + 1
     return lines, encoding, notes, sep
 
 
-def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="auto"):
+def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="auto", columns=None):
     import pandas as pd
 
     from shaketable_lab.measurements.numbers import number_format, sample_body
@@ -284,7 +299,7 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
     lines, encoding, notes, declared = _head_lines(path)
     if not lines:
         raise ValueError(f"{path}: the file is empty")
-    header_no, header, body_start = lines[0]
+    header_no, header, body_start, _ = lines[0]
     first = lines[1][1] if len(lines) > 1 else ""
     sep, decimal = _sniff(header, first, declared)
     if "\r" in header or "\x00" in header:
@@ -298,9 +313,20 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
     if len(names) > MAX_COLUMNS:
         raise ValueError(f"{path}: line {header_no}: {len(names)} columns; at most {MAX_COLUMNS} "
                          "are read (keep the time, the reference, the position and the current)")
-    if all(_is_number(h, decimal) for h in names):
+    headerless = all(_is_number(h, decimal) for h in names)
+    if headerless and columns is None:
         raise ValueError(f"{path}: line {header_no}: the first row must be a header naming the "
-                         "columns (for example t,r,x,y,i), got numbers")
+                         "columns (for example t,r,x,y,i), got numbers; for a file without a "
+                         "header, name them (--columns t,r,y,i)")
+    if columns is not None and not headerless:
+        raise ValueError(f"{path}: line {header_no} is a header ({'|'.join(names)}): --columns "
+                         "names the columns of a file without one")
+    if headerless:
+        if len(columns) != len(names):
+            raise ValueError(f"{path}: line {header_no} has {len(names)} fields; --columns names "
+                             f"{len(columns)} ({','.join(columns)})")
+        names, body_start = list(columns), lines[0][3]
+        notes.append(f"no header: the columns are named {','.join(columns)}")
     for j, n in enumerate(names):
         bad = _invisible(n)
         if bad:
@@ -312,8 +338,8 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
         raise ValueError(f"{path}: line {header_no}: the header must name every column once, got "
                          f"{'|'.join(names)}")
     units = {}
-    data_first_no = header_no + 1
-    if len(lines) > 1:
+    data_first_no = header_no if headerless else header_no + 1
+    if len(lines) > 1 and not headerless:
         try:
             fields = _split_header(first, sep)
         except ValueError as exc:
@@ -326,7 +352,7 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
             notes.append(f"units row: {','.join(fields)}")
         else:
             data_first_no = lines[1][0]
-    if len(lines) == 1 or (units and len(lines) == 2):
+    if not headerless and (len(lines) == 1 or (units and len(lines) == 2)):
         raise ValueError(f"{path}: no rows of samples after the header")
     line_of = _LineNumbers(path, body_start, data_first_no)
     j_time = _pick_time(names, time, path, header_no, drop)
