@@ -611,3 +611,27 @@ def test_a_file_without_a_header_takes_its_names_from_columns(tmp_path):
         read_measurement(tmp_path / "named.csv", columns=["a", "b", "c"])
     with pytest.raises(TypeError, match="columns"):
         read_measurement(path, columns="t,r,y")
+
+
+_LVM_HEAD = ("LabVIEW Measurement\t\nWriter_Version\t2\nReader_Version\t2\nSeparator\tTab\n"
+             "Decimal_Separator\t{dec}\nMulti_Headings\tNo\nX_Columns\tOne\nTime_Pref\tRelative\n"
+             "Operator\tlab\nDate\t2026/01/01\nTime\t10:00:00.000\n***End_of_Header***\t\n\t\n"
+             "Channels\t2\t\nSamples\t3000\t3000\t\nDate\t2026/01/01\t2026/01/01\t\n"
+             "Time\t10:00:00\t10:00:00\t\nX_Dimension\tTime\tTime\t\n"
+             "X0\t0.0000000000000000E+0\t0.0000000000000000E+0\t\nDelta_X\t0.001000\t0.001000\t\n"
+             "***End_of_Header***\t\t\t\nX_Value\tr\ty\tComment\n")
+
+
+@pytest.mark.parametrize("dec", [".", ","])
+def test_a_labview_measurement_file_is_read_past_its_header_blocks(tmp_path, dec):
+    """LabVIEW's .lvm: a file header and a segment header, each ending ***End_of_Header***, then
+    the channel names (X_Value is the time; a Comment column the rows leave out), in the
+    decimal mark the header declares."""
+    t = np.arange(3000) / 1000.0
+    r = np.sin(2 * np.pi * t)
+    rows = "".join(f"{a:.6f}\t{b:.9f}\t{0.9 * b:.9f}\n".replace(".", dec) for a, b in zip(t, r))
+    (tmp_path / "m.lvm").write_text(_LVM_HEAD.format(dec=dec) + rows)
+    m = read_measurement(tmp_path / "m.lvm")
+    assert m.format.startswith("LabVIEW measurement (tab") and m.time_column == "X_Value"
+    assert m.names == ["r", "y"] and m.fs_hz == pytest.approx(1000.0, rel=1e-12)
+    np.testing.assert_allclose(m.column("y"), np.round(0.9 * r, 9), rtol=0, atol=1e-15)

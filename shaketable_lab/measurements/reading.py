@@ -245,7 +245,7 @@ def _head_lines(path):
     ``(line number, text, byte offset of the next line, byte offset of the line)`` and ``sep`` the separator an Excel
     ``sep=`` line declares (None without one).
     """
-    notes, sep = [], None
+    notes, sep, lvm = [], None, None
     with open(path, "rb") as fh:
         head = fh.read(_HEAD_BYTES)
         start = 0
@@ -280,6 +280,23 @@ def _head_lines(path):
                 line = chunk.decode(encoding)
             line = line.rstrip("\r")
             stripped = line.strip()
+            if not lines and lvm is None and stripped.startswith("LabVIEW Measurement"):
+                lvm = {"ends": 0, "sep": "\t", "decimal": None, "line": line_no}
+                pos = end + 1
+                continue
+            if lvm is not None and not lines:  # LabVIEW's header blocks, up to the channel names
+                key, _, value = line.partition("\t")
+                key, value = key.strip(), value.strip()
+                if key == "Separator":
+                    lvm["sep"] = {"Tab": "\t", "Comma": ",", "Semicolon": ";"}.get(value, "\t")
+                elif key == "Decimal_Separator" and value in (".", ","):
+                    lvm["decimal"] = value
+                elif key == "***End_of_Header***":
+                    lvm["ends"] += 1
+                if not (key == "X_Value" or (lvm["ends"] >= 2 and stripped
+                                              and key != "***End_of_Header***")):
+                    pos = end + 1
+                    continue
             declared = re.fullmatch(r"sep=(.)", line.strip(" "), re.I) if not lines else None
             if declared and declared.group(1) in ",;\t":  # Excel's separator line
                 sep = declared.group(1)
@@ -288,7 +305,13 @@ def _head_lines(path):
             elif stripped and not (not lines and stripped.startswith("#")):
                 lines.append((line_no, line, end + 1, pos))
             pos = end + 1
-    return lines, encoding, notes, sep
+    hints = {"sep": sep}
+    if lvm is not None:
+        hints = {"sep": lvm["sep"], "decimal": lvm["decimal"], "time": "X_Value",
+                 "format": "LabVIEW measurement"}
+        notes.append(f"LabVIEW measurement file: its header blocks (from line {lvm['line']}) "
+                     "were skipped")
+    return lines, encoding, notes, hints
 
 
 def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="auto", columns=None):
@@ -296,7 +319,11 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
 
     from shaketable_lab.measurements.numbers import number_format, sample_body
 
-    lines, encoding, notes, declared = _head_lines(path)
+    lines, encoding, notes, hints = _head_lines(path)
+    declared = hints["sep"]
+    if "time" in hints:  # LabVIEW: X_Value is the time
+        time = hints["time"] if time is None else time
+        decimal_given = hints["decimal"] if decimal_given is None else decimal_given
     if not lines:
         raise ValueError(f"{path}: the file is empty")
     header_no, header, body_start, _ = lines[0]
@@ -310,6 +337,8 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
         names = _split_header(header, sep)
     except ValueError as exc:
         raise ValueError(f"{path}: line {header_no}: {exc}") from None
+    if "time" in hints and len(names) > 1 and names[-1] == "Comment":
+        names = names[:-1]  # LabVIEW names a Comment column its rows mostly leave out
     if len(names) > MAX_COLUMNS:
         raise ValueError(f"{path}: line {header_no}: {len(names)} columns; at most {MAX_COLUMNS} "
                          "are read (keep the time, the reference, the position and the current)")
@@ -363,7 +392,7 @@ def _read_text(path, time, fs_hz, drop, decimal_given=None, thousands_given="aut
                        thousands_given=thousands_given != "auto")
     decimal, thousands = nf.decimal, nf.thousands
     desc = {",": "','", ";": "';'", "\t": "tab", None: "whitespace"}[sep]
-    fmt = f"text ({desc}{', ' + nf.describe() if nf.describe() else ''})"
+    fmt = f"{hints.get('format', 'text')} ({desc}{', ' + nf.describe() if nf.describe() else ''})"
     _refuse_nul(path, body_start, data_first_no)
     fast = None
     if sep is not None and decimal == "." and thousands is None and encoding == "utf-8":
