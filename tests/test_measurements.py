@@ -724,3 +724,34 @@ def test_input_distortion_is_judged_beyond_the_noise_the_differences_estimate():
     assert "input_not_sinusoid" in found
     shown = float(re.search(r"by ([\d.]+) %", found["input_not_sinusoid"]).group(1))
     assert shown == pytest.approx(2.0, rel=0.1)  # the distortion, with the noise taken out
+
+
+def test_a_sweep_can_leave_out_a_damaged_file_and_says_which(experiments, tmp_path):
+    """--skip-unreadable: a run cut short by a crash (a NUL-filled tail) is left out with a
+    warning naming it, the sweep over the others gives the same FF* as without that run; without
+    the option the sweep stops at it, and with fewer than 2 readable records it stops anyway."""
+    import shutil
+
+    files = sorted(experiments.glob("run_ff_*.csv"))
+    for f in files:
+        shutil.copy(f, tmp_path / f.name)
+    damaged = tmp_path / "run_ff_5.csv"
+    damaged.write_bytes(damaged.read_bytes()[:50_000] + b"\x00" * 4096)
+    rest = sorted(tmp_path.glob("run_ff_[0-4].csv"))
+    ffs = [ff_from_name(f, "run_ff_{ff}.csv") for f in rest]
+    expected = tune_from_records([read_measurement(f) for f in rest], ffs, f0_hz=1.0)
+    args = ("sweep", *sorted(tmp_path.glob("run_ff_*.csv")), "--f0", "1",
+            "--ff-from-name", "run_ff_{ff}.csv")
+    code, out, err = run(*args)
+    assert code == 2 and "run_ff_5.csv" in err and "NUL" in err
+    code, out, err = run(*args, "--skip-unreadable", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["ff_opt"] == expected.ff_opt and len(d["runs"]) == 5
+    assert [s["file"] for s in d["skipped"]] == [str(damaged)] and d["skipped"][0]["ff"] == 5.0
+    assert err.count("left out (--skip-unreadable)") == 1 and "run_ff_5.csv" in err
+    code, out, err = run(*args, "--skip-unreadable")
+    assert code == 0 and f"left out: {damaged} (FF 5 A): cannot be read" in out
+    code, out, err = run("sweep", damaged, files[0], "--f0", "1", "--ff-from-name",
+                         "run_ff_{ff}.csv", "--skip-unreadable")
+    assert code == 2 and "fewer than 2 records are left" in err

@@ -177,13 +177,29 @@ def _cmd_sweep(a, out, err):
         if not a.files:
             raise UsageError("sweep needs FILES with --ff-from-name")
         pairs = [(f, ff_from_name(f, a.ff_from_name)) for f in a.files]
-    records = [_read_measured(a, f) for f, _ in pairs]
-    res = tune_from_records(records, [ff for _, ff in pairs], **options)
+    records, gains, skipped = [], [], []
+    for f, ff in pairs:
+        try:
+            records.append(_read_measured(a, f))
+        except ValueError as exc:
+            if not a.skip_unreadable:
+                raise
+            skipped.append({"file": str(f), "ff": ff, "reason": str(exc)})
+            err.write(f"{PROG}: warning: left out (--skip-unreadable): {exc}\n")
+            continue
+        gains.append(ff)
+    if skipped and len(records) < 2:
+        raise UsageError(f"{len(skipped)} of the {len(pairs)} files could not be read: fewer than "
+                         "2 records are left for a sweep")
+    res = tune_from_records(records, gains, **options)
     for r in res.runs:
         for w in r.warnings:
             err.write(f"{PROG}: warning: {r.file}: {w}\n")
     if a.json:
-        print_json(res.as_dict(), out)
+        result = res.as_dict()
+        if a.skip_unreadable:
+            result["skipped"] = skipped
+        print_json(result, out)
         return
     width = max(len(r.file) for r in res.runs)
     out.write(f"{'file':<{width}} {'FF A':>8} {'J':>11} {'N_K':>4}  significant k  warnings\n")
@@ -197,6 +213,8 @@ def _cmd_sweep(a, out, err):
     else:
         out.write("zero-cost band: none (every run has a significant harmonic)\n")
     out.write("next FF to try: " + (", ".join(f"{v:.4g}" for v in res.next_ff) or "—") + " A\n")
+    for s in skipped:
+        out.write(f"left out: {s['file']} (FF {s['ff']:g} A): cannot be read\n")
 
 
 def _cmd_tune(a, out, err):

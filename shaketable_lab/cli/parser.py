@@ -211,6 +211,9 @@ def build_parser() -> argparse.ArgumentParser:
                           "2p5 reads as 2.5)")
     src.add_argument("--manifest", metavar="CSV",
                      help="a CSV with columns file,ff (paths relative to it)")
+    p.add_argument("--skip-unreadable", action="store_true",
+                   help="leave out a file that cannot be read (damaged, cut short) with a "
+                        "warning naming it, instead of stopping the sweep")
     _add_measurement_options(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
