@@ -121,3 +121,21 @@ def test_a_record_file_is_sized_against_the_memory_budget_before_it_is_read(tmp_
     monkeypatch.setenv("SHAKETABLE_LAB_MAX_MEMORY", "100M")
     with pytest.raises(ValueError, match=r"huge.AT2 \(2 GiB of text\) would need about"):
         read_at2(path)
+
+
+def test_synthetic_motion_messages_name_the_parameter():
+    from shaketable_lab.earthquakes.ground_motion import kanai_tajimi
+    from shaketable_lab.earthquakes.response_spectra import response_spectrum
+
+    with pytest.raises(ValueError, match=r"^dt_s must be > 0, got -0\.01$"):
+        kanai_tajimi(dt_s=-0.01)
+    with pytest.raises(ValueError, match="^dt_s must be given for an array of samples"):
+        response_spectrum(np.zeros(10), None, [0.5])
+
+
+def test_kanai_tajimi_default_seed_is_seed_0():
+    """The same motion every run unless a seed is given (the chapter's numbers rest on it)."""
+    from shaketable_lab.earthquakes.ground_motion import kanai_tajimi
+
+    np.testing.assert_array_equal(kanai_tajimi().acceleration_g, kanai_tajimi(seed=0).acceleration_g)
+    assert not np.array_equal(kanai_tajimi(seed=1).acceleration_g, kanai_tajimi(seed=0).acceleration_g)

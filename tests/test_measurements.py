@@ -755,3 +755,17 @@ def test_a_sweep_can_leave_out_a_damaged_file_and_says_which(experiments, tmp_pa
     code, out, err = run("sweep", damaged, files[0], "--f0", "1", "--ff-from-name",
                          "run_ff_{ff}.csv", "--skip-unreadable")
     assert code == 2 and "fewer than 2 records are left" in err
+
+
+def test_a_tab_manifest_with_decimal_commas_is_read(tmp_path):
+    (tmp_path / "m.tsv").write_text("file\tff\na.csv\t1,5\nb.csv\t2\n")
+    pairs = read_manifest(tmp_path / "m.tsv")
+    assert [(p.name if hasattr(p, "name") else str(p).rsplit("/", 1)[-1], ff) for p, ff in pairs] \
+        == [("a.csv", 1.5), ("b.csv", 2.0)]
+
+
+def test_a_zero_scale_is_refused_by_its_name():
+    t = np.arange(3000) / 1000.0
+    r = np.sin(2 * np.pi * t)
+    with pytest.raises(ValueError, match="^scale must not be 0$"):
+        analyze_measurement(Measurement(t, {"r": r, "y": r}, 1000.0, "m"), f0_hz=1.0, scale=0.0)

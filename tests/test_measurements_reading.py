@@ -635,3 +635,10 @@ def test_a_labview_measurement_file_is_read_past_its_header_blocks(tmp_path, dec
     assert m.format.startswith("LabVIEW measurement (tab") and m.time_column == "X_Value"
     assert m.names == ["r", "y"] and m.fs_hz == pytest.approx(1000.0, rel=1e-12)
     np.testing.assert_allclose(m.column("y"), np.round(0.9 * r, 9), rtol=0, atol=1e-15)
+
+
+def test_a_nul_byte_as_the_first_byte_of_the_body_is_refused(tmp_path):
+    path = tmp_path / "n.csv"
+    path.write_bytes(b"t,r\n\x000,1\n0.001,2\n0.002,3\n0.003,4\n")
+    with pytest.raises(ValueError, match="line 2: a NUL byte inside the data"):
+        read_measurement(path)

@@ -102,3 +102,13 @@ def test_replay_accepts_the_presets_limits():
     replay = pytest.importorskip("shaketable_lab.earthquakes")
     lim = replay.CommandLimits.of(SHAKE_TABLE_II.limits)
     assert lim.stroke_m == 0.0762 and lim.current_a == 15.0
+
+
+def test_limits_as_dict_names_each_limit_by_its_quantity_and_unit():
+    """The JSON summaries read these keys (replay's command and achieved motion)."""
+    from shaketable_lab.model.tables import get_table
+
+    limits = get_table("stii").limits
+    assert limits.as_dict() == {"stroke_m": limits.stroke_m, "velocity_m_s": limits.velocity_m_s,
+                                "acceleration_m_s2": limits.acceleration_m_s2,
+                                "current_a": limits.current_a}
