@@ -276,3 +276,19 @@ def test_the_baseline_high_pass_is_a_zero_phase_4th_order_butterworth(ratio):
                           filtered[mid], rcond=None)[0]
     assert fit[0] == pytest.approx(gain, rel=1e-3)
     assert abs(fit[1]) < 1e-3 * gain  # zero phase
+
+
+def test_compare_controllers_hands_its_options_to_every_replay(command):
+    """Each of the four runs is the replay its controller names, with the options given (a
+    friction and a noise other than replay's defaults)."""
+    options = dict(friction=Coulomb(3.0), noise_m=2e-6, seed=4)
+    res = compare_controllers(command, ff_gain=1.5, ilc_iterations=1, **options)
+    direct = {
+        "pd": replay(command, controller="PD", **options),
+        "friction-ff+acceleration": replay(command, ff_gain=1.5, acceleration_ff=True,
+                                           controller="PD + friction FF + acceleration FF",
+                                           **options),
+    }
+    for key, run in direct.items():
+        np.testing.assert_array_equal(res[key].x_m, run.x_m)
+    assert not np.array_equal(res["pd"].x_m, replay(command, controller="PD").x_m)
