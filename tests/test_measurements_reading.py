@@ -642,3 +642,43 @@ def test_a_nul_byte_as_the_first_byte_of_the_body_is_refused(tmp_path):
     path.write_bytes(b"t,r\n\x000,1\n0.001,2\n0.002,3\n0.003,4\n")
     with pytest.raises(ValueError, match="line 2: a NUL byte inside the data"):
         read_measurement(path)
+
+
+def _write_v73(path, variables):
+    """A MATLAB v7.3 file as MATLAB writes one: HDF5 after a 512-byte header, arrays stored
+    transposed (column-major), each with its MATLAB_class; a dict is a struct (an HDF5 group)."""
+    import h5py
+
+    def put(group, name, value):
+        if isinstance(value, dict):
+            sub = group.create_group(name)
+            sub.attrs["MATLAB_class"] = np.bytes_("struct")
+            for k, v in value.items():
+                put(sub, k, v)
+        else:
+            data = np.atleast_2d(np.asarray(value, float))
+            if data.shape[0] > 1 and np.asarray(value).ndim == 1:
+                data = data.T  # a column vector, N x 1 in MATLAB
+            group.create_dataset(name, data=data.T)
+            group[name].attrs["MATLAB_class"] = np.bytes_("double")
+
+    with h5py.File(path, "w", userblock_size=512) as f:
+        for name, value in variables.items():
+            put(f, name, value)
+    text = b"MATLAB 7.3 MAT-file, Platform: GLNXA64, Created on: Tue Dec 22 2026 HDF5 schema 1.00 ."
+    with open(path, "r+b") as fh:
+        fh.write(text.ljust(116, b" ") + b"\x00" * 8 + b"\x00\x02IM")
+
+
+def test_a_matlab_v73_file_is_read_through_hdf5(tmp_path):
+    t = np.arange(4000) / 1000.0
+    y = np.column_stack([np.sin(2 * np.pi * t), 0.8 * np.sin(2 * np.pi * t), np.cos(t)])
+    _write_v73(tmp_path / "a.mat", {"tout": t, "yout": y})
+    m = read_measurement(tmp_path / "a.mat")
+    assert m.format == "MATLAB v7.3 tout + yout (Simulink array format)"
+    assert m.names == ["1", "2", "3"] and m.fs_hz == pytest.approx(1000.0, rel=1e-12)
+    np.testing.assert_array_equal(_columns(m, ["1", "2", "3"]), y)
+    _write_v73(tmp_path / "s.mat", {"rec": {"time": t, "signals": {"values": y[:, :2]}}})
+    m = read_measurement(tmp_path / "s.mat")
+    assert m.format == "MATLAB v7.3 structure with time (rec)" and m.names == ["1", "2"]
+    np.testing.assert_array_equal(_columns(m, ["1", "2"]), y[:, :2])

@@ -1,5 +1,6 @@
-"""MATLAB records: Simulink To File, Array (``tout`` beside ``yout``), Structure with time,
-QUARC-style structs, one vector per variable; sized before they are loaded.
+"""MATLAB records, v5 to v7 by scipy.io and v7.3 (HDF5) by h5py: Simulink To File, Array
+(``tout`` beside ``yout``), Structure with time, QUARC-style structs, one vector per variable;
+sized before they are loaded.
 """
 
 from __future__ import annotations
@@ -26,27 +27,68 @@ def _time_vector(vectors: dict, matrix: np.ndarray, time):
     return None
 
 
+_NUMERIC_CLASSES = {"double", "single", "int8", "uint8", "int16", "uint16", "int32", "uint32",
+                    "int64", "uint64", "logical"}
+
+
+def _load_v73(path) -> dict:
+    """The variables of a MATLAB v7.3 file (HDF5, Simulink's default for large logs) as
+    :func:`scipy.io.loadmat` with ``simplify_cells`` gives them: numeric arrays in MATLAB's
+    orientation (HDF5 stores them transposed), a struct as a dict of its fields (one level of
+    nesting below it, as Simulink's *Structure with time* has: ``signals.values``), text as str. Sized before it is read."""
+    import h5py
+
+    try:
+        f = h5py.File(path, "r")
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot be read as a MATLAB v7.3 (HDF5) file ({exc})") from None
+    with f:
+        sizes = []
+        f.visititems(lambda _, obj: sizes.append(obj.size) if isinstance(obj, h5py.Dataset) else None)
+        _validate.check_memory(16.0 * sum(sizes), f"the MATLAB file {_validate.literal(path)} "
+                               f"({sum(sizes):.3g} numbers in {len(sizes)} arrays)", "path")
+
+        def value(obj, depth):
+            if isinstance(obj, h5py.Group):
+                if depth >= 3:
+                    return None
+                return {k: value(obj[k], depth + 1) for k in obj if not k.startswith("#")}
+            kind = obj.attrs.get("MATLAB_class", b"")
+            kind = kind.decode() if isinstance(kind, bytes) else str(kind)
+            if kind == "char":
+                return "".join(map(chr, np.asarray(obj[()]).ravel()))
+            if kind not in _NUMERIC_CLASSES or obj.attrs.get("MATLAB_empty", 0):
+                return None  # cells, objects (timeseries), empties: not a record's numbers
+            data = np.asarray(obj[()]).T  # MATLAB's column-major order, as loadmat gives it
+            return data.ravel() if data.ndim == 2 and 1 in data.shape else data
+
+        out = {k: value(f[k], 1) for k in f if not k.startswith("#")}
+    return {k: v for k, v in out.items() if v is not None}
+
+
 def _read_mat(path, time, fs_hz):
     from scipy import io as sio
 
     try:  # sizes first: a compressed variable can inflate a thousandfold (2 MB -> 2 GB)
         listed = sio.whosmat(path)
     except NotImplementedError:
-        listed = []  # v7.3: refused below
+        listed = None  # v7.3: HDF5
     except Exception as exc:  # scipy raises several types for a damaged file
         raise ValueError(f"{path}: cannot be read as a MATLAB file ({exc})") from None
-    elements = sum(math.prod(shape) for _, shape, _ in listed)
-    # loadmat's arrays, then the float copies this reader makes of them: 16 bytes an element
-    _validate.check_memory(16.0 * elements, f"the MATLAB file {_validate.literal(path)} "
-                           f"({elements:.3g} numbers in {len(listed)} variables)", "path")
-    try:
-        mat = sio.loadmat(path, simplify_cells=True)
-    except NotImplementedError:
-        raise ValueError(f"{path}: MATLAB v7.3 (HDF5) files are not supported; save with "
-                         "save(..., '-v7')") from None
-    except Exception as exc:  # scipy raises several types for a damaged file
-        raise ValueError(f"{path}: cannot be read as a MATLAB file ({exc})") from None
-    variables = {k: v for k, v in mat.items() if not k.startswith("__")}
+    if listed is None:
+        variables = _load_v73(path)
+        fmt_note = "MATLAB v7.3"
+    else:
+        elements = sum(math.prod(shape) for _, shape, _ in listed)
+        # loadmat's arrays, then the float copies this reader makes of them: 16 bytes an element
+        _validate.check_memory(16.0 * elements, f"the MATLAB file {_validate.literal(path)} "
+                               f"({elements:.3g} numbers in {len(listed)} variables)", "path")
+        try:
+            mat = sio.loadmat(path, simplify_cells=True)
+        except Exception as exc:  # scipy raises several types for a damaged file
+            raise ValueError(f"{path}: cannot be read as a MATLAB file ({exc})") from None
+        variables = {k: v for k, v in mat.items() if not k.startswith("__")}
+        fmt_note = None
 
     def line_of(i):  # a MATLAB file has samples, not lines
         return int(i) + 1
@@ -123,4 +165,6 @@ def _read_mat(path, time, fs_hz):
     unit = ""
     if t_pair is not None:
         unit = _time_unit_of(t_pair[0].rsplit(".", 1)[-1]) or ""
+    if fmt_note:
+        fmt = fmt.replace("MATLAB", fmt_note, 1)
     return fmt, names, t_pair, data, {}, line_of, unit or "s", []

@@ -38,7 +38,8 @@ def read_measurement(path, *, time: str | None = None, time_unit: str | None = N
     Parameters
     ----------
     path : str or pathlib.Path
-        A text export (any extension) or a ``.mat`` file.
+        A text export (any extension; a LabVIEW ``.lvm`` too), a MATLAB file (v5 to v7.3), or
+        either gzipped or as the one file of a zip, each found by its content.
     time : str or None
         The time column by name (default: the first of ``t``, ``time``,
         ``Time (s)``, ``time_s``, … in any case that is not dropped); ``"none"``: no column is
