@@ -682,3 +682,24 @@ def test_a_matlab_v73_file_is_read_through_hdf5(tmp_path):
     m = read_measurement(tmp_path / "s.mat")
     assert m.format == "MATLAB v7.3 structure with time (rec)" and m.names == ["1", "2"]
     np.testing.assert_array_equal(_columns(m, ["1", "2"]), y[:, :2])
+
+
+def test_a_dspace_controldesk_record_is_read_from_its_x_and_y_structs(tmp_path):
+    """ControlDesk saves one struct: X (the time axis: Data) and Y (one struct per signal: its
+    model path in Name, its samples in Data)."""
+    from scipy import io as sio
+
+    t = np.arange(3000) / 1000.0
+    r, x = np.sin(2 * np.pi * t), 0.9 * np.sin(2 * np.pi * t)
+    ys = np.array([("Model Root/Reference/r", r), ("Model Root/Plant/x", x),
+                   ("Model Root/Plant/Encoder/x", x - 1e-4)],
+                  dtype=[("Name", object), ("Data", object)])
+    sio.savemat(tmp_path / "cd.mat", {"run7": {"X": {"Name": "Time", "Data": t}, "Y": ys,
+                                               "Description": "ControlDesk capture"}})
+    m = read_measurement(tmp_path / "cd.mat")
+    assert m.format == "MATLAB dSPACE ControlDesk (run7)" and m.time_column == "run7.X"
+    # the two signals whose paths end alike keep their whole path
+    assert m.names == ["r", "Model Root/Plant/x", "Model Root/Plant/Encoder/x"]
+    assert m.fs_hz == pytest.approx(1000.0, rel=1e-12)
+    np.testing.assert_array_equal(m.column("r"), r)
+    np.testing.assert_array_equal(m.column("3"), x - 1e-4)

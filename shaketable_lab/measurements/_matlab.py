@@ -1,6 +1,6 @@
 """MATLAB records, v5 to v7 by scipy.io and v7.3 (HDF5) by h5py: Simulink To File, Array
-(``tout`` beside ``yout``), Structure with time, QUARC-style structs, one vector per variable;
-sized before they are loaded.
+(``tout`` beside ``yout``), Structure with time, QUARC-style structs, dSPACE ControlDesk's X/Y
+structs, one vector per variable; sized before they are loaded.
 """
 
 from __future__ import annotations
@@ -66,6 +66,29 @@ def _load_v73(path) -> dict:
     return {k: v for k, v in out.items() if v is not None}
 
 
+def _dspace_record(path, name, s):
+    """A dSPACE ControlDesk record: a struct whose ``X`` holds the time (``Data``) and whose ``Y``
+    is one struct per signal (``Name``, a model path, and ``Data``). A signal is named by the
+    last part of its path, or by the whole path where two last parts are alike."""
+    x = s["X"][0] if isinstance(s["X"], list) else s["X"]
+    ys = s["Y"] if isinstance(s["Y"], list) else [s["Y"]]
+    if not isinstance(x, dict) or "Data" not in x or not ys or \
+            not all(isinstance(y, dict) and "Data" in y for y in ys):
+        raise ValueError(f"{path}: the struct {name} has X and Y but not dSPACE's Data fields")
+    t = np.asarray(x["Data"], float).ravel()
+    full = [str(y.get("Name", "") or j + 1) for j, y in enumerate(ys)]
+    short = [f.replace("\\", "/").rstrip("/").rsplit("/", 1)[-1].strip('"') for f in full]
+    names = [sh if short.count(sh) == 1 and sh else f for sh, f in zip(short, full)]
+    cols = []
+    for label, y in zip(full, ys):
+        values = np.asarray(y["Data"], float).ravel()
+        if values.size != t.size:
+            raise ValueError(f"{path}: the dSPACE signal {label!r} has {values.size} samples, "
+                             f"its time axis {t.size}")
+        cols.append(values)
+    return name, (f"{name}.X", t), names, np.column_stack(cols)
+
+
 def _read_mat(path, time, fs_hz):
     from scipy import io as sio
 
@@ -94,16 +117,20 @@ def _read_mat(path, time, fs_hz):
         return int(i) + 1
 
     structs = {k: v for k, v in variables.items() if isinstance(v, dict) and "signals" in v}
+    dspace = {k: v for k, v in variables.items() if isinstance(v, dict) and "X" in v and "Y" in v}
     matrices = {k: np.asarray(v, float) for k, v in variables.items()
                 if isinstance(v, np.ndarray) and v.ndim == 2 and min(v.shape) >= 2
                 and v.dtype.kind in "fiu"}
     vectors = {k: np.asarray(v, float).ravel() for k, v in variables.items()
                if isinstance(v, np.ndarray) and v.dtype.kind in "fiu" and v.ndim == 1 and v.size > 2}
-    found = list(structs) + list(matrices)
+    found = list(structs) + list(dspace) + list(matrices)
     if len(found) > 1:
         raise ValueError(f"{path}: the file holds several records ({', '.join(found)}); keep one "
                          "per file")
-    if structs:
+    if dspace:
+        name, t_pair, names, data = _dspace_record(path, *next(iter(dspace.items())))
+        fmt = f"MATLAB dSPACE ControlDesk ({name})"
+    elif structs:
         name, s = next(iter(structs.items()))
         sig = s["signals"]
         sig = sig if isinstance(sig, list) else [sig]
