@@ -703,3 +703,18 @@ def test_a_dspace_controldesk_record_is_read_from_its_x_and_y_structs(tmp_path):
     assert m.fs_hz == pytest.approx(1000.0, rel=1e-12)
     np.testing.assert_array_equal(m.column("r"), r)
     np.testing.assert_array_equal(m.column("3"), x - 1e-4)
+
+
+def test_a_timeseries_saved_as_a_struct_is_time_beside_data(tmp_path):
+    """``s = struct(ts)`` in MATLAB, or a v7.3 group holding ``Time`` and ``Data``."""
+    from scipy import io as sio
+
+    t = np.arange(2000) / 1000.0
+    y = np.column_stack([np.sin(2 * np.pi * t), 0.5 * np.sin(2 * np.pi * t)])
+    sio.savemat(tmp_path / "ts.mat", {"pos": {"Time": t, "Data": y, "Name": "pos"}})
+    _write_v73(tmp_path / "ts73.mat", {"pos": {"Time": t, "Data": y}})
+    for name, fmt in (("ts.mat", "MATLAB timeseries struct (pos: Time, Data)"),
+                      ("ts73.mat", "MATLAB v7.3 timeseries struct (pos: Time, Data)")):
+        m = read_measurement(tmp_path / name)
+        assert m.format == fmt and m.names == ["1", "2"] and m.time_column == "pos.Time"
+        np.testing.assert_array_equal(_columns(m, ["1", "2"]), y)

@@ -1,6 +1,7 @@
 """MATLAB records, v5 to v7 by scipy.io and v7.3 (HDF5) by h5py: Simulink To File, Array
 (``tout`` beside ``yout``), Structure with time, QUARC-style structs, dSPACE ControlDesk's X/Y
-structs, one vector per variable; sized before they are loaded.
+structs, a timeseries saved as a struct (Time beside Data), one vector per variable; sized
+before they are loaded.
 """
 
 from __future__ import annotations
@@ -118,18 +119,33 @@ def _read_mat(path, time, fs_hz):
 
     structs = {k: v for k, v in variables.items() if isinstance(v, dict) and "signals" in v}
     dspace = {k: v for k, v in variables.items() if isinstance(v, dict) and "X" in v and "Y" in v}
+    # a timeseries saved as a struct (struct(ts) or a v7.3 group): Time beside Data
+    series = {k: v for k, v in variables.items() if isinstance(v, dict)
+              and {"Time", "Data"} <= set(v) and k not in structs and k not in dspace}
     matrices = {k: np.asarray(v, float) for k, v in variables.items()
                 if isinstance(v, np.ndarray) and v.ndim == 2 and min(v.shape) >= 2
                 and v.dtype.kind in "fiu"}
     vectors = {k: np.asarray(v, float).ravel() for k, v in variables.items()
                if isinstance(v, np.ndarray) and v.dtype.kind in "fiu" and v.ndim == 1 and v.size > 2}
-    found = list(structs) + list(dspace) + list(matrices)
+    found = list(structs) + list(dspace) + list(series) + list(matrices)
     if len(found) > 1:
         raise ValueError(f"{path}: the file holds several records ({', '.join(found)}); keep one "
                          "per file")
     if dspace:
         name, t_pair, names, data = _dspace_record(path, *next(iter(dspace.items())))
         fmt = f"MATLAB dSPACE ControlDesk ({name})"
+    elif series:
+        name, s = next(iter(series.items()))
+        t = np.asarray(s["Time"], float).ravel()
+        values = np.asarray(s["Data"], float)
+        values = values[:, None] if values.ndim == 1 else values
+        if values.shape[0] != t.size and values.ndim == 2 and values.shape[1] == t.size:
+            values = values.T
+        if values.ndim != 2 or values.shape[0] != t.size:
+            raise ValueError(f"{path}: {name}.Data has shape {values.shape}, its Time "
+                             f"{t.size} samples")
+        data, names = values, [str(j) for j in range(1, values.shape[1] + 1)]
+        fmt, t_pair = f"MATLAB timeseries struct ({name}: Time, Data)", (f"{name}.Time", t)
     elif structs:
         name, s = next(iter(structs.items()))
         sig = s["signals"]
