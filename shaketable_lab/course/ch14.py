@@ -87,6 +87,35 @@ def drift_file() -> str:
     return str(path)
 
 
+SETTLING_OFFSET_M, SETTLING_TAU_S, SETTLING_PERIODS = 1e-3, 1.5, 24
+"""The settling record: a start-up offset of 1 mm decaying with 1.5 s, on a 24-period run."""
+
+
+@lru_cache(maxsize=1)
+def millimetre_file() -> str:
+    """The baseline as a European spreadsheet writes it: ``;``, decimal commas, positions in mm
+    under a units row (``s;mm;mm``); its path."""
+    rec = read_measurement(baseline_file())
+    rows = np.column_stack([rec.t_s, 1e3 * rec.column("r"), 1e3 * rec.column("y")])
+    body = "\n".join(";".join(f"{v:.7g}" for v in row) for row in rows).replace(".", ",")
+    path = folder() / "position_mm.csv"
+    path.write_text("t;r;y\ns;mm;mm\n" + body + "\n", encoding="utf-8")
+    return str(path)
+
+
+@lru_cache(maxsize=1)
+def settling_files() -> tuple[str, str]:
+    """A :data:`SETTLING_PERIODS`-period run (FF = 0, 1 Hz, 5 cm) and the same run with the
+    decaying offset of :data:`SETTLING_OFFSET_M` / :data:`SETTLING_TAU_S` added to ``y``;
+    their paths ``(clean, settling)``."""
+    rec = table().run(ff_gain=0.0, f0_hz=1.0, amplitude_m=0.05, periods=SETTLING_PERIODS)
+    clean, settling = folder() / "long.csv", folder() / "settling.csv"
+    rec.to_csv(clean)
+    y = rec.column("y") + SETTLING_OFFSET_M * np.exp(-rec.t / SETTLING_TAU_S)
+    write_record(settling, {"t": rec.t, "r": rec.column("r"), "y": y})
+    return str(clean), str(settling)
+
+
 @lru_cache(maxsize=1)
 def saturation_file() -> str:
     """The :data:`SATURATION_RUN` written as CSV; its path."""
